@@ -1,0 +1,87 @@
+#include "vigil/maps/synthetic_terrain.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vigil::maps {
+namespace {
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Value noise on an integer lattice in [-1, 1], quintic interpolation.
+double lattice_value(std::uint64_t seed, long x, long y) {
+  const std::uint64_t h = mix(seed ^ mix(std::uint64_t(x) * 0x632be59bd9b4e019ULL ^ std::uint64_t(y)));
+  return double(h >> 11) / double(1ULL << 52) - 1.0;
+}
+
+double value_noise(std::uint64_t seed, double x, double y) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const long ix = long(fx), iy = long(fy);
+  auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+  const double a = fade(x - fx), b = fade(y - fy);
+  const double v00 = lattice_value(seed, ix, iy), v10 = lattice_value(seed, ix + 1, iy);
+  const double v01 = lattice_value(seed, ix, iy + 1), v11 = lattice_value(seed, ix + 1, iy + 1);
+  return (v00 * (1 - a) + v10 * a) * (1 - b) + (v01 * (1 - a) + v11 * a) * b;
+}
+
+double fbm(std::uint64_t seed, double x, double y, int octaves) {
+  double sum = 0, amplitude = 1, norm = 0;
+  for (int o = 0; o < octaves; ++o) {
+    sum += amplitude * value_noise(seed + std::uint64_t(o) * 7919, x, y);
+    norm += amplitude;
+    amplitude *= 0.5;
+    x *= 2.03;
+    y *= 2.03;
+  }
+  return sum / norm;
+}
+
+double gauss(double d, double width) { return std::exp(-0.5 * (d / width) * (d / width)); }
+
+}  // namespace
+
+SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
+  SyntheticTerrain t{spec, {}, {}, {}};
+  const SyntheticLayout& L = t.layout;
+  t.heights_m.resize(std::size_t(spec.cols) * spec.rows);
+  t.water.assign(t.heights_m.size(), 0);
+  const double half_w = (spec.cols - 1) * spec.spacing_m / 2, half_h = (spec.rows - 1) * spec.spacing_m / 2;
+  const std::uint64_t seed = mix(spec.seed);
+
+#pragma omp parallel for schedule(static)
+  for (int row = 0; row < spec.rows; ++row) {
+    const double north = half_h - row * spec.spacing_m;
+    for (int col = 0; col < spec.cols; ++col) {
+      const double east = col * spec.spacing_m - half_w;
+      const double rough = fbm(seed, east / 6000.0, north / 6000.0, 7);
+      // Ridges wander north and south by a few hundred metres and vary in height.
+      const double wander = 600.0 * fbm(seed + 11, east / 9000.0, 0.5, 3);
+      double h = 320.0 + 160.0 * rough;
+      h += (950.0 + 300.0 * fbm(seed + 21, east / 7000.0, 1.5, 3)) *
+           gauss(north - L.high_ridge_north_m - wander, 2500.0);
+      h += (330.0 + 120.0 * fbm(seed + 31, east / 4000.0, 2.5, 3)) *
+           gauss(north - L.low_ridge_north_m - 0.5 * wander, 900.0);
+      h += 420.0 * gauss(std::hypot(east - L.mast_hill_east_m, north - L.mast_hill_north_m), 1800.0);
+      // A basin around the lake; the lake itself is flat water.
+      const double lake_d = std::hypot(east - L.lake_east_m, north - L.lake_north_m);
+      const double shore = L.lake_radius_m * (1.0 + 0.25 * fbm(seed + 41, east / 2500.0, north / 2500.0, 3));
+      h -= 220.0 * gauss(lake_d, L.lake_radius_m * 1.2);
+      const std::size_t i = std::size_t(row) * spec.cols + col;
+      if (lake_d < shore) {
+        h = L.lake_level_m;
+        t.water[i] = 1;
+      } else if (lake_d < 2.0 * shore) {  // shores rise from the water, never below it
+        h = std::max(h, L.lake_level_m + 1.0 + 40.0 * (lake_d - shore) / L.lake_radius_m);
+      }
+      t.heights_m[i] = float(h);
+    }
+  }
+  return t;
+}
+
+}  // namespace vigil::maps

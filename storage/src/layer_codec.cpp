@@ -1,0 +1,228 @@
+#include "vigil/storage/layer_codec.hpp"
+
+#include <zstd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "vigil/storage/sqlite.hpp"
+
+namespace vigil::storage {
+namespace {
+
+constexpr std::uint32_t kMagic = 0x314C4756;  // "VGL1" little-endian
+enum class ValueType : std::uint8_t { u8 = 0, f32 = 1, f64 = 2 };
+
+// Fixed little-endian header in front of the zstd frame.
+struct Header {
+  std::uint32_t magic;
+  std::uint8_t value_type;
+  std::uint8_t quantization;
+  std::uint8_t planes;    // bytes per residual, 1..4
+  std::uint8_t has_mask;  // validity bitmap present
+  std::int32_t width, height;
+  double step;
+  std::uint64_t raw_size;  // bytes of the decompressed payload
+};
+static_assert(sizeof(Header) == 32);
+
+std::uint32_t zigzag(std::int64_t v) { return std::uint32_t((v << 1) ^ (v >> 63)); }
+std::int64_t unzigzag(std::uint32_t v) { return std::int64_t(v >> 1) ^ -std::int64_t(v & 1); }
+
+// Residual predictor shared by encoder and decoder: the left neighbour, or for the first pixel
+// of a row the first pixel of the row above.
+class Predictor {
+ public:
+  explicit Predictor(int width) : width_(std::size_t(width)) {}
+  std::int64_t predict(std::size_t i) const { return i % width_ == 0 ? row_first_ : previous_; }
+  void record(std::size_t i, std::int64_t code) {
+    previous_ = code;
+    if (i % width_ == 0) row_first_ = code;
+  }
+
+ private:
+  std::size_t width_;
+  std::int64_t previous_ = 0, row_first_ = 0;
+};
+
+template <typename T>
+std::int64_t quantize(T v, const Encoding& e) {
+  double code = double(v);
+  if (e.quantization == Quantization::linear) code = std::nearbyint(double(v) / e.step);
+  if (e.quantization == Quantization::log) {
+    if (!(v > 0)) throw StorageError("a log-quantised layer holds a value <= 0");
+    code = std::nearbyint(std::log(double(v)) / e.step);
+  }
+  if (!(std::abs(code) < 1.0e9)) throw StorageError("a layer value is beyond its encoding's range");
+  return std::int64_t(code);
+}
+
+[[noreturn]] void corrupt(const std::string& name, const std::string& why) {
+  throw StorageError("layer '" + name + "' is corrupt: " + why);
+}
+
+template <typename T>
+std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Layer& layer, ValueType type,
+                                        int zstd_level) {
+  const std::size_t n = values.size();
+  if (n > (std::size_t(1) << 28)) throw StorageError("layer '" + layer.name + "' is too large");
+  if (n != std::size_t(layer.width_px) * std::size_t(layer.height_px) || layer.width_px <= 0)
+    throw StorageError("layer '" + layer.name + "' has " + std::to_string(n) + " values for " +
+                       std::to_string(layer.width_px) + "x" + std::to_string(layer.height_px) + " pixels");
+  std::vector<std::uint8_t> mask((n + 7) / 8, 0);
+  bool any_invalid = false;
+  std::vector<std::uint32_t> residuals(n);
+  std::uint32_t largest = 0;
+  Predictor predictor(layer.width_px);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t prediction = predictor.predict(i);
+    std::int64_t code = prediction;  // an invalid pixel repeats the prediction: residual 0
+    if (std::isfinite(double(values[i]))) {
+      mask[i / 8] |= std::uint8_t(1u << (i % 8));
+      code = quantize(values[i], layer.encoding);
+    } else {
+      any_invalid = true;
+    }
+    residuals[i] = zigzag(code - prediction);
+    largest = std::max(largest, residuals[i]);
+    predictor.record(i, code);
+  }
+  const int planes = largest < (1u << 8) ? 1 : largest < (1u << 16) ? 2 : largest < (1u << 24) ? 3 : 4;
+
+  std::vector<std::uint8_t> payload(n * std::size_t(planes) + (any_invalid ? mask.size() : 0));
+  std::uint8_t* out = payload.data();
+  if (any_invalid) out = std::copy(mask.begin(), mask.end(), out);
+  for (int p = 0; p < planes; ++p)
+    for (std::size_t i = 0; i < n; ++i) *out++ = std::uint8_t(residuals[i] >> (8 * p));
+
+  Header h{kMagic, std::uint8_t(type), std::uint8_t(layer.encoding.quantization), std::uint8_t(planes),
+           std::uint8_t(any_invalid), layer.width_px, layer.height_px, layer.encoding.step, payload.size()};
+  const std::size_t bound = ZSTD_compressBound(payload.size());
+  if (ZSTD_isError(bound) || bound > (std::size_t(1) << 40)) throw StorageError("layer too large to compress");
+  std::vector<std::uint8_t> blob(sizeof(Header) + bound);
+  std::memcpy(blob.data(), &h, sizeof(Header));
+  const std::size_t packed = ZSTD_compress(blob.data() + sizeof(Header), blob.size() - sizeof(Header),
+                                           payload.data(), payload.size(), zstd_level);
+  if (ZSTD_isError(packed)) throw StorageError(std::string("zstd: ") + ZSTD_getErrorName(packed));
+  blob.resize(sizeof(Header) + packed);
+  return blob;
+}
+
+// Dequantisation through a table of every code the layer uses when that range is small: one
+// exp() per distinct code instead of one per pixel.
+template <typename T>
+class Dequantizer {
+ public:
+  Dequantizer(const Header& h, std::int64_t lo, std::int64_t hi) : h_(h), lo_(lo) {
+    if (h.quantization == std::uint8_t(Quantization::log) && hi - lo < (1 << 22)) {
+      table_.resize(std::size_t(hi - lo + 1));
+      for (std::int64_t c = lo; c <= hi; ++c) table_[std::size_t(c - lo)] = compute(c);
+    }
+  }
+  T operator()(std::int64_t code) const {
+    return table_.empty() ? compute(code) : table_[std::size_t(code - lo_)];
+  }
+
+ private:
+  T compute(std::int64_t code) const {
+    switch (Quantization(h_.quantization)) {
+      case Quantization::linear: return T(double(code) * h_.step);
+      case Quantization::log: return T(std::exp(double(code) * h_.step));
+      case Quantization::exact_u8: break;
+    }
+    return T(code);
+  }
+  Header h_;
+  std::int64_t lo_;
+  std::vector<T> table_;
+};
+
+template <typename T>
+std::vector<T> decode_values(const std::string& name, const Header& h, const std::vector<std::uint8_t>& payload) {
+  const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
+  const std::size_t mask_bytes = h.has_mask ? (n + 7) / 8 : 0;
+  if (payload.size() != mask_bytes + n * h.planes) corrupt(name, "payload size does not match its header");
+  const std::uint8_t* mask = payload.data();
+  const std::uint8_t* planes = payload.data() + mask_bytes;
+  std::vector<std::int64_t> codes(n);
+  std::int64_t lo = 0, hi = 0;
+  Predictor predictor(h.width);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t r = planes[i];
+    for (int p = 1; p < h.planes; ++p) r |= std::uint32_t(planes[std::size_t(p) * n + i]) << (8 * p);
+    const std::int64_t code = predictor.predict(i) + unzigzag(r);
+    predictor.record(i, code);
+    codes[i] = code;
+    if (i == 0 || code < lo) lo = code;
+    if (i == 0 || code > hi) hi = code;
+  }
+  std::vector<T> values(n);
+  const Dequantizer<T> dequantize(h, lo, hi);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool valid = !h.has_mask || (mask[i / 8] >> (i % 8)) & 1u;
+    if constexpr (std::is_floating_point_v<T>)
+      values[i] = valid ? dequantize(codes[i]) : std::numeric_limits<T>::quiet_NaN();
+    else
+      values[i] = dequantize(codes[i]);
+  }
+  return values;
+}
+
+}  // namespace
+
+std::string Encoding::describe() const {
+  std::ostringstream s;
+  switch (quantization) {
+    case Quantization::exact_u8: return "u8";
+    case Quantization::linear: s << "linear:" << step; break;
+    case Quantization::log: s << "log:" << step; break;
+  }
+  return s.str();
+}
+
+std::vector<std::uint8_t> encode_layer(const Layer& layer, int zstd_level) {
+  if (layer.encoding.quantization != Quantization::exact_u8 && !(layer.encoding.step > 0.0))
+    throw StorageError("layer '" + layer.name + "': quantisation step must be positive");
+  return std::visit(
+      [&](const auto& v) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        const ValueType type = std::is_same_v<T, std::uint8_t> ? ValueType::u8
+                               : std::is_same_v<T, float>      ? ValueType::f32
+                                                               : ValueType::f64;
+        if (type == ValueType::u8 && layer.encoding.quantization != Quantization::exact_u8)
+          throw StorageError("layer '" + layer.name + "': 8-bit values take the exact encoding");
+        return encode_values(v, layer, type, zstd_level);
+      },
+      layer.values);
+}
+
+Layer decode_layer(const std::string& name, const std::vector<std::uint8_t>& blob) {
+  return decode_layer(name, blob.data(), blob.size());
+}
+
+Layer decode_layer(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  Header h;
+  if (size < sizeof(Header)) corrupt(name, "shorter than its header");
+  std::memcpy(&h, data, sizeof(Header));
+  if (h.magic != kMagic) corrupt(name, "not a Vigil layer (bad magic)");
+  if (h.value_type > 2 || h.quantization > 2 || h.planes < 1 || h.planes > 4 || h.width <= 0 ||
+      h.height <= 0 || std::int64_t(h.width) * h.height > (std::int64_t(1) << 28))
+    corrupt(name, "header out of range");
+  const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
+  if (h.raw_size != (h.has_mask ? (n + 7) / 8 : 0) + n * h.planes) corrupt(name, "payload size mismatch");
+  std::vector<std::uint8_t> payload(h.raw_size);
+  const std::size_t got = ZSTD_decompress(payload.data(), payload.size(), data + sizeof(Header), size - sizeof(Header));
+  if (ZSTD_isError(got) || got != payload.size()) corrupt(name, "compressed data does not decode");
+
+  Layer layer{name, h.width, h.height, {}, {Quantization(h.quantization), h.step}};
+  switch (ValueType(h.value_type)) {
+    case ValueType::u8: layer.values = decode_values<std::uint8_t>(name, h, payload); break;
+    case ValueType::f32: layer.values = decode_values<float>(name, h, payload); break;
+    case ValueType::f64: layer.values = decode_values<double>(name, h, payload); break;
+  }
+  return layer;
+}
+
+}  // namespace vigil::storage
