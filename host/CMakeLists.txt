@@ -1,1 +1,16 @@
+# vigil_host: the host CLI's commands as a library (tested directly); vigil: the thin executable.
+add_library(vigil_host
+  src/site_file.cpp
+  src/progress_bar.cpp
+  src/terrain_generate.cpp
+  src/maps_build.cpp
+  src/maps_query.cpp
+  src/maps_export.cpp
+)
+target_include_directories(vigil_host PUBLIC include PRIVATE src)
+target_link_libraries(vigil_host
+  PUBLIC vigil_maps
+  PRIVATE vigil_maps_gdal vigil_storage tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
+add_executable(vigil src/main.cpp)
+target_link_libraries(vigil PRIVATE vigil_host CLI11::CLI11)

@@ -40,7 +40,7 @@ void write_geotiff(const std::string& path, const std::vector<T>& values, int wi
   CPLStringList options;
   options.SetNameValue("COMPRESS", "DEFLATE");
   options.SetNameValue("TILED", "YES");
-  options.SetNameValue("PREDICTOR", type == GDT_Float32 ? "3" : "2");
+  options.SetNameValue("PREDICTOR", type == GDT_Byte ? "2" : "3");
   CPLErrorReset();
   DatasetPtr d(driver->Create(path.c_str(), width, height, 1, type, options.List()));
   if (!d) fail(path, "cannot create GeoTIFF");
@@ -58,6 +58,11 @@ void write_geotiff(const std::string& path, const std::vector<T>& values, int wi
 void write_float_geotiff(const std::string& path, const std::vector<float>& values, int width, int height,
                          const std::optional<Georeference>& where) {
   write_geotiff(path, values, width, height, GDT_Float32, where, std::nan(""));
+}
+
+void write_double_geotiff(const std::string& path, const std::vector<double>& values, int width, int height,
+                          const std::optional<Georeference>& where) {
+  write_geotiff(path, values, width, height, GDT_Float64, where, std::nan(""));
 }
 
 void write_byte_geotiff(const std::string& path, const std::vector<std::uint8_t>& values, int width,

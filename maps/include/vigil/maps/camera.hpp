@@ -4,6 +4,7 @@
 // the centre of pixel (u, v) is at (u, v), as in OpenCV.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 
 namespace vigil::maps {

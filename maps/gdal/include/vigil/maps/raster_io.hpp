@@ -18,6 +18,8 @@ struct Georeference {
 // Throws InputError naming the file on failure.
 void write_float_geotiff(const std::string& path, const std::vector<float>& values, int width, int height,
                          const std::optional<Georeference>& where);
+void write_double_geotiff(const std::string& path, const std::vector<double>& values, int width, int height,
+                          const std::optional<Georeference>& where);
 void write_byte_geotiff(const std::string& path, const std::vector<std::uint8_t>& values, int width,
                         int height, const std::optional<Georeference>& where);
 // 8-bit greyscale PNG.

@@ -1,0 +1,43 @@
+#pragma once
+// The host CLI's commands as library functions: main() only parses arguments and calls these.
+// Each returns the process exit code and throws on bad input (reported by main).
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace vigil::host {
+
+struct TerrainGenerateArgs {
+  std::string out_path;
+  std::uint64_t seed = 1;
+  int size_posts = 2000;
+  double spacing_m = 30.0;
+};
+int terrain_generate(const TerrainGenerateArgs& args, std::ostream& out);
+
+struct MapsBuildArgs {
+  std::string site_path;
+  std::vector<std::string> dem_paths;
+  std::string db_path;
+  std::optional<std::string> preset_id;
+  std::optional<std::string> water_path;  // overrides [terrain] water_raster
+  bool dense_reference = false;           // use the dense ray march (slow; for comparison)
+  bool progress = true;                   // a progress bar when stderr is a terminal
+};
+int maps_build(const MapsBuildArgs& args, std::ostream& out);
+
+struct MapsQueryArgs {
+  std::string db_path, camera_id, preset_id;
+  int u = 0, v = 0;
+};
+int maps_query(const MapsQueryArgs& args, std::ostream& out);
+
+struct MapsExportArgs {
+  std::string db_path, camera_id, preset_id, layer, out_path;
+};
+int maps_export(const MapsExportArgs& args, std::ostream& out);
+
+}  // namespace vigil::host

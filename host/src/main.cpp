@@ -1,0 +1,74 @@
+// vigil: the central host's command line. Thin: parses arguments and calls vigil::host.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "vigil/host/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace vigil::host;
+  CLI::App app{"vigil - central-host tools of the Vigil wildfire smoke detection system"};
+  app.require_subcommand(1);
+
+  auto* terrain = app.add_subcommand("terrain", "synthetic terrain")->require_subcommand(1);
+  TerrainGenerateArgs gen;
+  auto* generate = terrain->add_subcommand(
+      "generate", "write a deterministic synthetic DEM (GeoTIFF), its water mask and a matching site file");
+  generate->add_option("--out", gen.out_path, "DEM GeoTIFF to write (DEM.water.tif and DEM.site.toml beside it)")
+      ->required();
+  generate->add_option("--seed", gen.seed, "random seed (same seed, same terrain)")->capture_default_str();
+  generate->add_option("--size", gen.size_posts, "posts along each side")->check(CLI::Range(64, 8000))
+      ->capture_default_str();
+  generate->add_option("--spacing", gen.spacing_m, "post spacing in metres")->check(CLI::Range(5.0, 500.0))
+      ->capture_default_str();
+
+  auto* maps = app.add_subcommand("maps", "per-preset maps")->require_subcommand(1);
+  MapsBuildArgs build;
+  auto* b = maps->add_subcommand("build", "ray-cast every pixel of every preset against the DEM and store the maps");
+  b->add_option("--site", build.site_path, "site file (TOML)")->required()->check(CLI::ExistingFile);
+  b->add_option("--dem", build.dem_paths, "DEM raster (repeat for several tiles, first wins)")->required();
+  b->add_option("--out", build.db_path, "map store (SQLite) to create or update")->required();
+  b->add_option("--preset", build.preset_id, "build only this preset");
+  b->add_option("--water", build.water_path, "water raster (non-zero = water); overrides the site file");
+  b->add_flag("--dense-reference", build.dense_reference, "use the dense reference ray march (slow)");
+
+  MapsQueryArgs query;
+  auto* q = maps->add_subcommand("query", "print what one pixel of a preset sees, as JSON");
+  q->add_option("--db", query.db_path, "map store")->required()->check(CLI::ExistingFile);
+  q->add_option("--camera", query.camera_id, "camera id")->required();
+  q->add_option("--preset", query.preset_id, "preset id")->required();
+  std::string pixel;
+  q->add_option("--pixel", pixel, "pixel as U,V (column, row from the top-left)")->required();
+
+  MapsExportArgs exp;
+  auto* e = maps->add_subcommand("export", "write one layer of a preset as a PNG preview or a float GeoTIFF");
+  e->add_option("--db", exp.db_path, "map store")->required()->check(CLI::ExistingFile);
+  e->add_option("--camera", exp.camera_id, "camera id")->required();
+  e->add_option("--preset", exp.preset_id, "preset id")->required();
+  e->add_option("--layer", exp.layer, "distance|coverage|class|lat|lon|elevation")->required();
+  e->add_option("--out", exp.out_path, "output .png or .tif")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (generate->parsed()) return terrain_generate(gen, std::cout);
+    if (b->parsed()) return maps_build(build, std::cout);
+    if (q->parsed()) {
+      const auto comma = pixel.find(',');
+      try {
+        if (comma == std::string::npos) throw std::invalid_argument(pixel);
+        std::size_t used_u = 0, used_v = 0;
+        query.u = std::stoi(pixel.substr(0, comma), &used_u);
+        query.v = std::stoi(pixel.substr(comma + 1), &used_v);
+        if (used_u != comma || used_v != pixel.size() - comma - 1) throw std::invalid_argument(pixel);
+      } catch (const std::logic_error&) {
+        std::cerr << "vigil: error: --pixel must be U,V (two integers), not '" << pixel << "'\n";
+        return 2;
+      }
+      return maps_query(query, std::cout);
+    }
+    if (e->parsed()) return maps_export(exp, std::cout);
+  } catch (const std::exception& ex) {
+    std::cerr << "vigil: error: " << ex.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,59 @@
+#include "vigil/storage/preset_layers.hpp"
+
+#include <algorithm>
+
+#include "vigil/storage/sqlite.hpp"
+
+namespace vigil::storage {
+namespace {
+
+template <typename T>
+const std::vector<T>& find_values(const std::vector<Layer>& layers, const char* name, int w, int h) {
+  const auto it = std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == name; });
+  if (it == layers.end()) throw StorageError(std::string("geometry layer '") + name + "' is missing");
+  const auto* values = std::get_if<std::vector<T>>(&it->values);
+  if (!values) throw StorageError(std::string("geometry layer '") + name + "' has the wrong value type");
+  if (it->width_px != w || it->height_px != h)
+    throw StorageError(std::string("geometry layer '") + name + "' differs in size from 'class'");
+  return *values;
+}
+
+}  // namespace
+
+std::vector<Layer> geometry_layers(const maps::PresetMaps& m) {
+  const int w = m.width_px, h = m.height_px;
+  std::vector<std::uint8_t> classes(m.pixel_class.size());
+  std::transform(m.pixel_class.begin(), m.pixel_class.end(), classes.begin(),
+                 [](maps::PixelClass c) { return std::uint8_t(c); });
+  std::vector<Layer> layers;
+  layers.push_back({"class", w, h, std::move(classes), Encoding::exact()});
+  layers.push_back({"lat", w, h, m.lat_deg, Encoding::linear_step(kLatLonStepDeg)});
+  layers.push_back({"lon", w, h, m.lon_deg, Encoding::linear_step(kLatLonStepDeg)});
+  layers.push_back({"elevation", w, h, m.elevation_m, Encoding::linear_step(kElevationStepM)});
+  layers.push_back({"distance", w, h, m.distance_m, Encoding::log_step(kDistanceLogStep)});
+  layers.push_back({"coverage", w, h, m.coverage_m2, Encoding::log_step(kCoverageLogStep)});
+  return layers;
+}
+
+maps::PresetMaps preset_maps_from_layers(const std::vector<Layer>& layers) {
+  const auto cls = std::find_if(layers.begin(), layers.end(), [](const Layer& l) { return l.name == "class"; });
+  if (cls == layers.end()) throw StorageError("geometry layer 'class' is missing");
+  maps::PresetMaps m;
+  m.width_px = cls->width_px;
+  m.height_px = cls->height_px;
+  const auto& classes = find_values<std::uint8_t>(layers, "class", m.width_px, m.height_px);
+  m.pixel_class.resize(classes.size());
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    if (classes[i] > std::uint8_t(maps::PixelClass::water))
+      throw StorageError("geometry layer 'class' holds an unknown class " + std::to_string(classes[i]));
+    m.pixel_class[i] = maps::PixelClass(classes[i]);
+  }
+  m.lat_deg = find_values<double>(layers, "lat", m.width_px, m.height_px);
+  m.lon_deg = find_values<double>(layers, "lon", m.width_px, m.height_px);
+  m.elevation_m = find_values<float>(layers, "elevation", m.width_px, m.height_px);
+  m.distance_m = find_values<float>(layers, "distance", m.width_px, m.height_px);
+  m.coverage_m2 = find_values<float>(layers, "coverage", m.width_px, m.height_px);
+  return m;
+}
+
+}  // namespace vigil::storage
