@@ -1,1 +1,39 @@
+# Catch2 v2 through ctest. The Catch main is compiled once into its own library.
+add_library(vigil_catch_main STATIC support/catch_main.cpp support/test_support.cpp)
+target_link_libraries(vigil_catch_main PUBLIC Catch2::Catch2)
+set(VIGIL_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "the shared real data (DEM, FWI tables)")
+target_compile_definitions(vigil_catch_main PRIVATE VIGIL_SHARED_DATA_DIR="${VIGIL_SHARED_DATA_DIR}")
 
+function(vigil_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE support)
+  target_link_libraries(${name} PRIVATE vigil_catch_main)
+  target_compile_definitions(${name} PRIVATE VIGIL_BINARY="$<TARGET_FILE:vigil>")
+  # A test that cannot run here (data absent) says "SKIPPED:" and is reported as skipped.
+  catch_discover_tests(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endfunction()
+
+vigil_test(test_maps
+  maps/test_camera.cpp
+  maps/test_virtual_camera.cpp
+  maps/test_raycast_analytic.cpp
+  maps/test_geodesy.cpp)
+target_link_libraries(test_maps PRIVATE vigil_maps opencv_core opencv_calib3d)
+
+vigil_test(test_maps_gdal
+  maps/test_dem_loader.cpp
+  maps/test_raycast_real_dem.cpp
+  support/gdal_fixtures.cpp)
+target_link_libraries(test_maps_gdal PRIVATE vigil_maps vigil_maps_gdal GDAL::GDAL)
+
+vigil_test(test_storage
+  storage/test_layer_codec.cpp
+  storage/test_map_store.cpp)
+target_link_libraries(test_storage PRIVATE vigil_storage)
+
+vigil_test(test_host
+  host/test_site_file.cpp
+  host/test_cli.cpp
+  support/gdal_fixtures.cpp)
+target_link_libraries(test_host PRIVATE vigil_host GDAL::GDAL nlohmann_json::nlohmann_json)
+add_dependencies(test_host vigil)

@@ -66,13 +66,16 @@ PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain, c
       const double horizontal = std::hypot(p.x(), p.y());
       const double elevation = model.raw().bilinear(p.x(), p.y());
       const auto geo = terrain.geodetic.at(p.x(), p.y());
-      // Slant distance between the true positions: the refraction only bends the line of sight.
-      const double up = elevation - earth.geometric_drop_m(horizontal) - origin.z();
+      // Slant distance between the true positions (refraction only bends the line of sight): on a
+      // sphere, chord^2 = (h2 - h1)^2 + 2 (R + h1)(R + h2)(1 - cos(s / R)), to s^4 / R^2 terms.
+      const double r = earth.radius_m;
+      const double height_gap = elevation - origin.z();
+      const double arc_term = earth.curvature ? (1 + origin.z() / r) * (1 + elevation / r) : 1.0;
       m.pixel_class[i] = terrain.is_water(p.x(), p.y()) ? PixelClass::water : PixelClass::terrain;
       m.lat_deg[i] = geo.x();
       m.lon_deg[i] = geo.y();
       m.elevation_m[i] = float(elevation);
-      m.distance_m[i] = float(std::sqrt(horizontal * horizontal + up * up));
+      m.distance_m[i] = float(std::sqrt(height_gap * height_gap + horizontal * horizontal * arc_term));
       m.coverage_m2[i] = float(pixel_coverage_m2(camera, p, options.coverage_probe_m));
     }
     const int done = ++rows_done;

@@ -43,10 +43,21 @@ double fbm(std::uint64_t seed, double x, double y, int octaves) {
 
 double gauss(double d, double width) { return std::exp(-0.5 * (d / width) * (d / width)); }
 
+constexpr double kDefaultHalfExtentM = 1999 * 30.0 / 2;
+
 }  // namespace
 
+SyntheticLayout SyntheticLayout::scaled(double f) const {
+  SyntheticLayout s = *this;
+  for (double* v : {&s.mast_hill_east_m, &s.mast_hill_north_m, &s.lake_east_m, &s.lake_north_m, &s.lake_radius_m,
+                    &s.low_ridge_north_m, &s.high_ridge_north_m})
+    *v *= f;
+  return s;
+}
+
 SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
-  SyntheticTerrain t{spec, {}, {}, {}};
+  const double half_extent_m = (std::min(spec.cols, spec.rows) - 1) * spec.spacing_m / 2;
+  SyntheticTerrain t{spec, SyntheticLayout{}.scaled(half_extent_m / kDefaultHalfExtentM), {}, {}};
   const SyntheticLayout& L = t.layout;
   t.heights_m.resize(std::size_t(spec.cols) * spec.rows);
   t.water.assign(t.heights_m.size(), 0);

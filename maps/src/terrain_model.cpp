@@ -79,6 +79,16 @@ TerrainModel::TerrainModel(HeightField raw, const EarthModel& earth)
     }
   }
   if (!std::isfinite(apparent_max_m_)) throw std::invalid_argument("terrain has no valid height");
+  max_beyond_m_.assign(std::size_t(std::hypot(g.cols, g.rows)) + 2, -std::numeric_limits<float>::infinity());
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      const float h = apparent_.at(c, r);
+      if (std::isnan(h)) continue;
+      const auto ring = std::size_t(std::hypot(g.east_of(c), g.north_of(r)) / g.spacing_m);
+      max_beyond_m_[ring] = std::max(max_beyond_m_[ring], h);
+    }
+  for (std::size_t ring = max_beyond_m_.size() - 1; ring-- > 0;)
+    max_beyond_m_[ring] = std::max(max_beyond_m_[ring], max_beyond_m_[ring + 1]);
 
   Level base{g.cols - 1, g.rows - 1, {}};
   base.max_m.resize(std::size_t(base.cols) * base.rows);
@@ -112,6 +122,12 @@ TerrainModel::TerrainModel(HeightField raw, const EarthModel& earth)
   }
 }
 
+double TerrainModel::apparent_max_beyond_m(double horizontal_m) const {
+  // One ring nearer than the point itself: the cell being left may still rise above the ray.
+  const double ring = std::floor(horizontal_m / apparent_.grid.spacing_m) - 1.0;
+  return max_beyond_m_[std::size_t(std::clamp(ring, 0.0, double(max_beyond_m_.size() - 1)))];
+}
+
 RayHit TerrainModel::cast(const Vec3& o, const Vec3& d, double max_range_m) const {
   return march<true>(o, d, max_range_m);
 }
@@ -132,12 +148,15 @@ RayHit TerrainModel::march(const Vec3& o, const Vec3& d, double max_range_m) con
   clip_axis(ray.oy, ray.dy, 0.0, cells_y, t, t_end);
   const double horizontal = std::hypot(d.x(), d.y());
   if (horizontal > 0.0) t_end = std::min(t_end, max_range_m / horizontal);
-  if (d.z() < 0.0) t_end = std::min(t_end, (o.z() - apparent_min_m_) / -d.z());
+  // Below the lowest terrain nothing more can be hit (a little slack keeps a hit exactly there).
+  if (d.z() < 0.0) t_end = std::min(t_end, (o.z() - apparent_min_m_ + 1e-3) / -d.z());
 
-  // Where a ray ends without a hit: sky if it rises and clears every height of the terrain,
-  // otherwise beyond (it leaves the DEM, the range or the data while something could be there).
+  // Where a ray ends without a hit: sky if it does not descend and clears every height of the
+  // terrain farther out, otherwise beyond (it leaves the DEM, the range or the data while
+  // something could still be there).
   auto ended = [&](double t_stop) {
-    const bool clears = d.z() >= 0.0 && ray.z(t_stop) > apparent_max_m_;
+    const double horizontal_m = t_stop * horizontal;
+    const bool clears = d.z() >= 0.0 && ray.z(t_stop) > apparent_max_beyond_m(horizontal_m);
     return RayHit{clears ? RayOutcome::sky : RayOutcome::beyond, t_stop};
   };
   if (!(t < t_end)) return ended(std::max(t, 0.0));

@@ -16,13 +16,16 @@ struct SyntheticTerrainSpec {
   double spacing_m = 30.0;
 };
 
-// Where the features stand, in metres from the grid centre (east, north).
+// Where the features stand, in metres from the grid centre (east, north), for the default
+// 60 km square; a smaller or larger grid scales them with its extent.
 struct SyntheticLayout {
   double mast_hill_east_m = 0.0, mast_hill_north_m = -10000.0;
   double lake_east_m = -5000.0, lake_north_m = -2000.0, lake_radius_m = 3500.0;
   double lake_level_m = 180.0;
   double low_ridge_north_m = 5000.0;
   double high_ridge_north_m = 15000.0;
+
+  SyntheticLayout scaled(double factor) const;
 };
 
 struct SyntheticTerrain {

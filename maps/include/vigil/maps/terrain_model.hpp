@@ -28,6 +28,8 @@ class TerrainModel {
   const EarthModel& earth() const { return earth_; }
   double apparent_max_m() const { return apparent_max_m_; }
   double apparent_min_m() const { return apparent_min_m_; }
+  // Highest apparent height at horizontal distances of at least `horizontal_m` from the origin.
+  double apparent_max_beyond_m(double horizontal_m) const;
   int mipmap_levels() const { return int(levels_.size()); }
 
   // Hierarchical traversal of the maximum mipmap with the exact bilinear test at the finest level.
@@ -48,6 +50,7 @@ class TerrainModel {
   HeightField apparent_;
   EarthModel earth_;
   std::vector<Level> levels_;  // levels_[0]: one node per DEM cell
+  std::vector<float> max_beyond_m_;  // per ring of one grid spacing, suffix maxima
   double apparent_max_m_ = 0.0;
   double apparent_min_m_ = 0.0;
 };
