@@ -20,6 +20,9 @@ if(VIGIL_WERROR)
 endif()
 if(VIGIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12's instrumentation makes -Wmaybe-uninitialized fire inside libstdc++'s <regex> and
+  # <functional> (used by CLI11 and Catch2); the Release build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -12,24 +12,36 @@ int main(int argc, char** argv) {
   auto* terrain = app.add_subcommand("terrain", "synthetic terrain")->require_subcommand(1);
   TerrainGenerateArgs gen;
   auto* generate = terrain->add_subcommand(
-      "generate", "write a deterministic synthetic DEM (GeoTIFF), its water mask and a matching site file");
-  generate->add_option("--out", gen.out_path, "DEM GeoTIFF to write (DEM.water.tif and DEM.site.toml beside it)")
+      "generate",
+      "write a deterministic synthetic DEM (GeoTIFF), its water mask and a matching site file");
+  generate
+      ->add_option("--out", gen.out_path,
+                   "DEM GeoTIFF to write (DEM.water.tif and DEM.site.toml beside it)")
       ->required();
-  generate->add_option("--seed", gen.seed, "random seed (same seed, same terrain)")->capture_default_str();
-  generate->add_option("--size", gen.size_posts, "posts along each side")->check(CLI::Range(64, 8000))
+  generate->add_option("--seed", gen.seed, "random seed (same seed, same terrain)")
       ->capture_default_str();
-  generate->add_option("--spacing", gen.spacing_m, "post spacing in metres")->check(CLI::Range(5.0, 500.0))
+  generate->add_option("--size", gen.size_posts, "posts along each side")
+      ->check(CLI::Range(64, 8000))
+      ->capture_default_str();
+  generate->add_option("--spacing", gen.spacing_m, "post spacing in metres")
+      ->check(CLI::Range(5.0, 500.0))
       ->capture_default_str();
 
   auto* maps = app.add_subcommand("maps", "per-preset maps")->require_subcommand(1);
   MapsBuildArgs build;
-  auto* b = maps->add_subcommand("build", "ray-cast every pixel of every preset against the DEM and store the maps");
-  b->add_option("--site", build.site_path, "site file (TOML)")->required()->check(CLI::ExistingFile);
-  b->add_option("--dem", build.dem_paths, "DEM raster (repeat for several tiles, first wins)")->required();
+  auto* b = maps->add_subcommand(
+      "build", "ray-cast every pixel of every preset against the DEM and store the maps");
+  b->add_option("--site", build.site_path, "site file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  b->add_option("--dem", build.dem_paths, "DEM raster (repeat for several tiles, first wins)")
+      ->required();
   b->add_option("--out", build.db_path, "map store (SQLite) to create or update")->required();
   b->add_option("--preset", build.preset_id, "build only this preset");
-  b->add_option("--water", build.water_path, "water raster (non-zero = water); overrides the site file");
-  b->add_flag("--dense-reference", build.dense_reference, "use the dense reference ray march (slow)");
+  b->add_option("--water", build.water_path,
+                "water raster (non-zero = water); overrides the site file");
+  b->add_flag("--dense-reference", build.dense_reference,
+              "use the dense reference ray march (slow)");
 
   MapsQueryArgs query;
   auto* q = maps->add_subcommand("query", "print what one pixel of a preset sees, as JSON");
@@ -40,7 +52,8 @@ int main(int argc, char** argv) {
   q->add_option("--pixel", pixel, "pixel as U,V (column, row from the top-left)")->required();
 
   MapsExportArgs exp;
-  auto* e = maps->add_subcommand("export", "write one layer of a preset as a PNG preview or a float GeoTIFF");
+  auto* e = maps->add_subcommand("export",
+                                 "write one layer of a preset as a PNG preview or a float GeoTIFF");
   e->add_option("--db", exp.db_path, "map store")->required()->check(CLI::ExistingFile);
   e->add_option("--camera", exp.camera_id, "camera id")->required();
   e->add_option("--preset", exp.preset_id, "preset id")->required();
@@ -58,7 +71,8 @@ int main(int argc, char** argv) {
         std::size_t used_u = 0, used_v = 0;
         query.u = std::stoi(pixel.substr(0, comma), &used_u);
         query.v = std::stoi(pixel.substr(comma + 1), &used_v);
-        if (used_u != comma || used_v != pixel.size() - comma - 1) throw std::invalid_argument(pixel);
+        if (used_u != comma || used_v != pixel.size() - comma - 1)
+          throw std::invalid_argument(pixel);
       } catch (const std::logic_error&) {
         std::cerr << "vigil: error: --pixel must be U,V (two integers), not '" << pixel << "'\n";
         return 2;

@@ -33,10 +33,14 @@ std::vector<std::uint8_t> grey_preview(const std::vector<double>& values, bool l
 
 std::uint8_t class_grey(maps::PixelClass c) {
   switch (c) {
-    case maps::PixelClass::terrain: return 128;
-    case maps::PixelClass::water: return 64;
-    case maps::PixelClass::sky: return 255;
-    case maps::PixelClass::beyond: return 0;
+    case maps::PixelClass::terrain:
+      return 128;
+    case maps::PixelClass::water:
+      return 64;
+    case maps::PixelClass::sky:
+      return 255;
+    case maps::PixelClass::beyond:
+      return 0;
   }
   return 0;
 }
@@ -44,9 +48,11 @@ std::uint8_t class_grey(maps::PixelClass c) {
 }  // namespace
 
 int maps_export(const MapsExportArgs& args, std::ostream& out) {
-  static const std::vector<std::string> kLayers = {"distance", "coverage", "class", "lat", "lon", "elevation"};
+  static const std::vector<std::string> kLayers = {"distance", "coverage", "class",
+                                                   "lat",      "lon",      "elevation"};
   if (std::find(kLayers.begin(), kLayers.end(), args.layer) == kLayers.end())
-    throw ConfigError("unknown layer '" + args.layer + "' (distance, coverage, class, lat, lon, elevation)");
+    throw ConfigError("unknown layer '" + args.layer +
+                      "' (distance, coverage, class, lat, lon, elevation)");
   const std::string ext = std::filesystem::path(args.out_path).extension().string();
   if (ext != ".png" && ext != ".tif" && ext != ".tiff")
     throw ConfigError(args.out_path + ": the output must end in .png (preview) or .tif (values)");
@@ -57,12 +63,18 @@ int maps_export(const MapsExportArgs& args, std::ostream& out) {
   const std::size_t n = maps.pixel_class.size();
   std::vector<double> values(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (args.layer == "distance") values[i] = maps.distance_m[i];
-    else if (args.layer == "coverage") values[i] = maps.coverage_m2[i];
-    else if (args.layer == "class") values[i] = double(maps.pixel_class[i]);
-    else if (args.layer == "lat") values[i] = maps.lat_deg[i];
-    else if (args.layer == "lon") values[i] = maps.lon_deg[i];
-    else values[i] = maps.elevation_m[i];
+    if (args.layer == "distance")
+      values[i] = maps.distance_m[i];
+    else if (args.layer == "coverage")
+      values[i] = maps.coverage_m2[i];
+    else if (args.layer == "class")
+      values[i] = double(maps.pixel_class[i]);
+    else if (args.layer == "lat")
+      values[i] = maps.lat_deg[i];
+    else if (args.layer == "lon")
+      values[i] = maps.lon_deg[i];
+    else
+      values[i] = maps.elevation_m[i];
   }
   if (ext == ".png") {
     std::vector<std::uint8_t> grey;
@@ -76,13 +88,15 @@ int maps_export(const MapsExportArgs& args, std::ostream& out) {
   } else {
     // float32 would round lat/lon to ~0.4 m; they are written as float64.
     if (args.layer == "lat" || args.layer == "lon") {
-      maps::write_double_geotiff(args.out_path, values, maps.width_px, maps.height_px, std::nullopt);
+      maps::write_double_geotiff(args.out_path, values, maps.width_px, maps.height_px,
+                                 std::nullopt);
     } else {
       const std::vector<float> floats(values.begin(), values.end());
       maps::write_float_geotiff(args.out_path, floats, maps.width_px, maps.height_px, std::nullopt);
     }
   }
-  out << "wrote " << args.out_path << " (" << args.layer << ", " << maps.width_px << "x" << maps.height_px << ")\n";
+  out << "wrote " << args.out_path << " (" << args.layer << ", " << maps.width_px << "x"
+      << maps.height_px << ")\n";
   return 0;
 }
 

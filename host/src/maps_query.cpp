@@ -9,7 +9,9 @@
 namespace vigil::host {
 namespace {
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -18,8 +20,9 @@ int maps_query(const MapsQueryArgs& args, std::ostream& out) {
   const auto maps = storage::preset_maps_from_layers(
       store.read_layers(args.camera_id, args.preset_id, storage::kGeometryKind));
   if (args.u < 0 || args.v < 0 || args.u >= maps.width_px || args.v >= maps.height_px)
-    throw ConfigError("pixel " + std::to_string(args.u) + "," + std::to_string(args.v) + " is outside the " +
-                      std::to_string(maps.width_px) + "x" + std::to_string(maps.height_px) + " image");
+    throw ConfigError("pixel " + std::to_string(args.u) + "," + std::to_string(args.v) +
+                      " is outside the " + std::to_string(maps.width_px) + "x" +
+                      std::to_string(maps.height_px) + " image");
   const std::size_t i = maps.index(args.u, args.v);
   nlohmann::json j;
   j["camera"] = args.camera_id;

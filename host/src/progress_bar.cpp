@@ -20,8 +20,8 @@ void ProgressBar::update(int done, int total) {
   last_percent_ = percent;
   constexpr int kWidth = 30;
   const int filled = percent * kWidth / 100;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d %%", label_.c_str(), filled, "##############################",
-               kWidth - filled, "", percent);
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d %%", label_.c_str(), filled,
+               "##############################", kWidth - filled, "", percent);
   std::fflush(stderr);
 }
 

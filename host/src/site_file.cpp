@@ -30,15 +30,19 @@ class TableReader {
   }
   const toml::node& require(const std::string& key) {
     const toml::node* node = find(key);
-    if (!node) fail_at(table_.source(), "[" + name_ + "] is missing the required key '" + key + "'");
+    if (!node)
+      fail_at(table_.source(), "[" + name_ + "] is missing the required key '" + key + "'");
     return *node;
   }
 
   double number(const toml::node& node, const std::string& key, double lo, double hi) const {
     double value = 0.0;
-    if (auto i = node.as_integer()) value = double(i->get());
-    else if (auto f = node.as_floating_point()) value = f->get();
-    else fail_at(node.source(), field(key) + " must be a number");
+    if (auto i = node.as_integer())
+      value = double(i->get());
+    else if (auto f = node.as_floating_point())
+      value = f->get();
+    else
+      fail_at(node.source(), field(key) + " must be a number");
     if (!(value >= lo && value <= hi)) {
       std::ostringstream s;
       s << field(key) << " = " << value << " is outside [" << lo << ", " << hi << "]";
@@ -46,7 +50,9 @@ class TableReader {
     }
     return value;
   }
-  double number(const std::string& key, double lo, double hi) { return number(require(key), key, lo, hi); }
+  double number(const std::string& key, double lo, double hi) {
+    return number(require(key), key, lo, hi);
+  }
   std::optional<double> optional_number(const std::string& key, double lo, double hi) {
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
@@ -90,17 +96,19 @@ class TableReader {
   std::set<std::string> used_;
 };
 
-const toml::table& require_table(const toml::table& parent, const std::string& key, const std::string& path,
-                                 const std::string& parent_name) {
+const toml::table& require_table(const toml::table& parent, const std::string& key,
+                                 const std::string& path, const std::string& parent_name) {
   const toml::node* node = parent.get(key);
   if (!node) {
     std::ostringstream s;
     s << path << ":" << parent.source().begin.line << ":" << parent.source().begin.column << ": "
-      << (parent_name.empty() ? "the file" : "[" + parent_name + "]") << " has no [" << key << "] table";
+      << (parent_name.empty() ? "the file" : "[" + parent_name + "]") << " has no [" << key
+      << "] table";
     throw ConfigError(s.str());
   }
   const auto* table = node->as_table();
-  if (!table) TableReader(parent, path, parent_name).fail_at(node->source(), "'" + key + "' must be a table");
+  if (!table)
+    TableReader(parent, path, parent_name).fail_at(node->source(), "'" + key + "' must be a table");
   return *table;
 }
 
@@ -108,7 +116,8 @@ const toml::array& require_array_of_tables(TableReader& reader, const std::strin
   const toml::node& node = reader.require(key);
   const auto* array = node.as_array();
   if (!array || !array->is_array_of_tables() || array->empty())
-    reader.fail_at(node.source(), reader.field(key) + " must be one or more [[" + key + "]] tables");
+    reader.fail_at(node.source(),
+                   reader.field(key) + " must be one or more [[" + key + "]] tables");
   return *array;
 }
 
@@ -140,10 +149,11 @@ CameraConfig parse_camera(const toml::table& t, const std::string& path, const s
     const auto* array = node->as_array();
     if (!array || array->size() != 5)
       r.fail_at(node->source(), r.field("distortion") + " must be [k1, k2, p1, p2, k3]");
-    double* coefficients[5] = {&k.distortion.k1, &k.distortion.k2, &k.distortion.p1, &k.distortion.p2,
-                               &k.distortion.k3};
+    double* coefficients[5] = {&k.distortion.k1, &k.distortion.k2, &k.distortion.p1,
+                               &k.distortion.p2, &k.distortion.k3};
     for (std::size_t i = 0; i < 5; ++i)
-      *coefficients[i] = r.number(*array->get(i), "distortion[" + std::to_string(i) + "]", -100.0, 100.0);
+      *coefficients[i] =
+          r.number(*array->get(i), "distortion[" + std::to_string(i) + "]", -100.0, 100.0);
   }
   const toml::array& presets = require_array_of_tables(r, "presets");
   std::set<std::string> ids;
@@ -151,7 +161,8 @@ CameraConfig parse_camera(const toml::table& t, const std::string& path, const s
     const toml::table& pt = *presets.get(i)->as_table();
     c.presets.push_back(parse_preset(pt, path, name + ".presets[" + std::to_string(i) + "]"));
     if (!ids.insert(c.presets.back().id).second)
-      TableReader(pt, path, name).fail_at(pt.source(), "preset id '" + c.presets.back().id + "' appears twice");
+      TableReader(pt, path, name)
+          .fail_at(pt.source(), "preset id '" + c.presets.back().id + "' appears twice");
   }
   r.reject_unknown_keys();
   return c;
@@ -172,8 +183,8 @@ SiteConfig parse_site_text(const std::string& text, const std::string& path) {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
-    s << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": invalid TOML: "
-      << e.description();
+    s << path << ":" << e.source().begin.line << ":" << e.source().begin.column
+      << ": invalid TOML: " << e.description();
     throw ConfigError(s.str());
   }
   SiteConfig site;
@@ -203,7 +214,8 @@ SiteConfig parse_site_text(const std::string& text, const std::string& path) {
   const toml::node* cameras_node = root.get("cameras");
   const auto* cameras = cameras_node ? cameras_node->as_array() : nullptr;
   if (!cameras || !cameras->is_array_of_tables() || cameras->empty())
-    top.fail_at(cameras_node ? cameras_node->source() : root.source(), "the file needs one or more [[cameras]]");
+    top.fail_at(cameras_node ? cameras_node->source() : root.source(),
+                "the file needs one or more [[cameras]]");
   std::set<std::string> ids;
   for (std::size_t i = 0; i < cameras->size(); ++i) {
     const toml::table& ct = *cameras->get(i)->as_table();
@@ -213,7 +225,8 @@ SiteConfig parse_site_text(const std::string& text, const std::string& path) {
   }
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    if (k != "site" && k != "terrain" && k != "cameras") top.fail_at(node.source(), "unknown table '" + k + "'");
+    if (k != "site" && k != "terrain" && k != "cameras")
+      top.fail_at(node.source(), "unknown table '" + k + "'");
   }
   return site;
 }

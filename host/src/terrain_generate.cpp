@@ -16,8 +16,8 @@ void write_demo_site(const std::string& path, const maps::SyntheticDatasetFiles&
   if (!f) throw maps::InputError(path + ": cannot write the site file");
   f << std::setprecision(10);
   f << "# Site on the synthetic terrain written by `vigil terrain generate` (synthetic data).\n"
-    << "[site]\nid = \"demo\"\nlat_deg = " << files.mast_lat_deg << "\nlon_deg = " << files.mast_lon_deg
-    << "\nmast_height_m = 15.0\n\n"
+    << "[site]\nid = \"demo\"\nlat_deg = " << files.mast_lat_deg
+    << "\nlon_deg = " << files.mast_lon_deg << "\nmast_height_m = 15.0\n\n"
     << "[terrain]\nrefraction_k = 0.13\nmax_range_m = 40000\nwater_raster = \""
     << std::filesystem::path(files.water_path).filename().string() << "\"\n\n"
     << "[[cameras]]\nid = \"cam0\"\nwidth_px = 1200\nheight_px = 676\n"
@@ -39,10 +39,11 @@ int terrain_generate(const TerrainGenerateArgs& args, std::ostream& out) {
   site.replace_extension(".site.toml");
   write_demo_site(site.string(), files);
   const auto [lo, hi] = std::minmax_element(terrain.heights_m.begin(), terrain.heights_m.end());
-  out << "synthetic terrain (seed " << args.seed << "): " << spec.cols << " x " << spec.rows << " posts at "
-      << spec.spacing_m << " m, heights " << std::fixed << std::setprecision(0) << *lo << ".." << *hi << " m\n"
-      << "  heights: " << files.dem_path << "\n  water:   " << files.water_path << "\n  site:    "
-      << site.string() << "\n";
+  out << "synthetic terrain (seed " << args.seed << "): " << spec.cols << " x " << spec.rows
+      << " posts at " << spec.spacing_m << " m, heights " << std::fixed << std::setprecision(0)
+      << *lo << ".." << *hi << " m\n"
+      << "  heights: " << files.dem_path << "\n  water:   " << files.water_path
+      << "\n  site:    " << site.string() << "\n";
   return 0;
 }
 

@@ -7,12 +7,15 @@
 
 namespace vigil::maps {
 namespace {
-double radians(double deg) { return deg * std::numbers::pi / 180.0; }
+double radians(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
 }  // namespace
 
 Mat3 world_to_camera_rotation(const Orientation& o) {
   const double pan = radians(o.pan_deg), tilt = radians(o.tilt_deg), roll = radians(o.roll_deg);
-  const Vec3 forward(std::sin(pan) * std::cos(tilt), std::cos(pan) * std::cos(tilt), std::sin(tilt));
+  const Vec3 forward(std::sin(pan) * std::cos(tilt), std::cos(pan) * std::cos(tilt),
+                     std::sin(tilt));
   const Vec3 right0(std::cos(pan), -std::sin(pan), 0.0);
   const Vec3 up0 = right0.cross(forward);
   // Rolling the camera clockwise (seen from behind) turns its right axis towards its down axis.
@@ -42,8 +45,10 @@ Vec2 undistort_normalized(const Distortion& d, const Vec2& target) {
     // Numerical Jacobian: the model is smooth and cheap, and this keeps one formula to trust.
     constexpr double h = 1e-7;
     Eigen::Matrix2d jacobian;
-    jacobian.col(0) = (distort_normalized(d, p + Vec2(h, 0)) - distort_normalized(d, p - Vec2(h, 0))) / (2 * h);
-    jacobian.col(1) = (distort_normalized(d, p + Vec2(0, h)) - distort_normalized(d, p - Vec2(0, h))) / (2 * h);
+    jacobian.col(0) =
+        (distort_normalized(d, p + Vec2(h, 0)) - distort_normalized(d, p - Vec2(h, 0))) / (2 * h);
+    jacobian.col(1) =
+        (distort_normalized(d, p + Vec2(0, h)) - distort_normalized(d, p - Vec2(0, h))) / (2 * h);
     p -= jacobian.inverse() * residual;
   }
   return p;
@@ -64,7 +69,8 @@ Camera::Camera(const Intrinsics& intrinsics, const Orientation& orientation,
 std::optional<Vec2> Camera::project(const Vec3& world_enu_m) const {
   const Vec3 c = to_camera(world_enu_m);
   if (!(c.z() > 0.0)) return std::nullopt;
-  const Vec2 distorted = distort_normalized(intrinsics_.distortion, Vec2(c.x() / c.z(), c.y() / c.z()));
+  const Vec2 distorted =
+      distort_normalized(intrinsics_.distortion, Vec2(c.x() / c.z(), c.y() / c.z()));
   // Eq. (3)-(4) of the paper, after distortion.
   return Vec2(intrinsics_.fx_px * distorted.x() + intrinsics_.cx_px,
               intrinsics_.fy_px * distorted.y() + intrinsics_.cy_px);

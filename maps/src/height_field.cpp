@@ -4,7 +4,8 @@
 
 namespace vigil::maps {
 
-HeightField::HeightField(const GridSpec& spec, float fill) : grid(spec), heights_m(spec.size(), fill) {}
+HeightField::HeightField(const GridSpec& spec, float fill)
+    : grid(spec), heights_m(spec.size(), fill) {}
 
 double HeightField::bilinear(double east_m, double north_m) const {
   const double x = grid.col_of(east_m), y = grid.row_of(north_m);

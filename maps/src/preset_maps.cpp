@@ -9,10 +9,14 @@ namespace vigil::maps {
 
 const char* to_string(PixelClass c) {
   switch (c) {
-    case PixelClass::terrain: return "terrain";
-    case PixelClass::sky: return "sky";
-    case PixelClass::beyond: return "beyond";
-    case PixelClass::water: return "water";
+    case PixelClass::terrain:
+      return "terrain";
+    case PixelClass::sky:
+      return "sky";
+    case PixelClass::beyond:
+      return "beyond";
+    case PixelClass::water:
+      return "water";
   }
   return "?";
 }
@@ -31,7 +35,8 @@ double pixel_coverage_m2(const Camera& camera, const Vec3& p, double probe_m) {
   return metres_per_pixel(across) * metres_per_pixel(along);
 }
 
-PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain, const CastOptions& options) {
+PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain,
+                             const CastOptions& options) {
   const int w = camera.intrinsics().width_px, h = camera.intrinsics().height_px;
   PresetMaps m;
   m.width_px = w;
@@ -62,7 +67,8 @@ PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain, c
         m.pixel_class[i] = hit.outcome == RayOutcome::sky ? PixelClass::sky : PixelClass::beyond;
         continue;
       }
-      const Vec3 p = origin + hit.t_m * dir;  // apparent position (curvature and refraction applied)
+      const Vec3 p =
+          origin + hit.t_m * dir;  // apparent position (curvature and refraction applied)
       const double horizontal = std::hypot(p.x(), p.y());
       const double elevation = model.raw().bilinear(p.x(), p.y());
       const auto geo = terrain.geodetic.at(p.x(), p.y());
@@ -75,7 +81,8 @@ PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain, c
       m.lat_deg[i] = geo.x();
       m.lon_deg[i] = geo.y();
       m.elevation_m[i] = float(elevation);
-      m.distance_m[i] = float(std::sqrt(height_gap * height_gap + horizontal * horizontal * arc_term));
+      m.distance_m[i] =
+          float(std::sqrt(height_gap * height_gap + horizontal * horizontal * arc_term));
       m.coverage_m2[i] = float(pixel_coverage_m2(camera, p, options.coverage_probe_m));
     }
     const int done = ++rows_done;
@@ -96,10 +103,18 @@ MapSummary summarize(const PresetMaps& m) {
   s.coverage_max_m2 = 0.0;
   for (std::size_t i = 0; i < s.pixels; ++i) {
     switch (m.pixel_class[i]) {
-      case PixelClass::terrain: ++s.terrain; break;
-      case PixelClass::water: ++s.water; break;
-      case PixelClass::sky: ++s.sky; continue;
-      case PixelClass::beyond: ++s.beyond; continue;
+      case PixelClass::terrain:
+        ++s.terrain;
+        break;
+      case PixelClass::water:
+        ++s.water;
+        break;
+      case PixelClass::sky:
+        ++s.sky;
+        continue;
+      case PixelClass::beyond:
+        ++s.beyond;
+        continue;
     }
     distances.push_back(m.distance_m[i]);
     s.coverage_min_m2 = std::min(s.coverage_min_m2, double(m.coverage_m2[i]));

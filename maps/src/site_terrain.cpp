@@ -12,13 +12,13 @@ bool SiteTerrain::is_water(double east_m, double north_m) const {
   return water[std::size_t(r) * g.cols + std::size_t(c)] != 0;
 }
 
-SiteTerrain make_site_terrain(double lat_deg, double lon_deg, HeightField raw, const EarthModel& earth,
-                              std::string dem_source) {
+SiteTerrain make_site_terrain(double lat_deg, double lon_deg, HeightField raw,
+                              const EarthModel& earth, std::string dem_source) {
   LocalFrame frame(lat_deg, lon_deg);
   const GridSpec grid = raw.grid;
   GridLattice geodetic(grid, 8, [&frame](double e, double n) { return frame.reverse(e, n); });
-  return SiteTerrain{frame, TerrainModel(std::move(raw), earth), std::move(geodetic), {},
-                     std::move(dem_source)};
+  return SiteTerrain{
+      frame, TerrainModel(std::move(raw), earth), std::move(geodetic), {}, std::move(dem_source)};
 }
 
 }  // namespace vigil::maps

@@ -15,7 +15,8 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
 
 // Value noise on an integer lattice in [-1, 1], quintic interpolation.
 double lattice_value(std::uint64_t seed, long x, long y) {
-  const std::uint64_t h = mix(seed ^ mix(std::uint64_t(x) * 0x632be59bd9b4e019ULL ^ std::uint64_t(y)));
+  const std::uint64_t h =
+      mix(seed ^ mix(std::uint64_t(x) * 0x632be59bd9b4e019ULL ^ std::uint64_t(y)));
   return double(h >> 11) / double(1ULL << 52) - 1.0;
 }
 
@@ -41,7 +42,9 @@ double fbm(std::uint64_t seed, double x, double y, int octaves) {
   return sum / norm;
 }
 
-double gauss(double d, double width) { return std::exp(-0.5 * (d / width) * (d / width)); }
+double gauss(double d, double width) {
+  return std::exp(-0.5 * (d / width) * (d / width));
+}
 
 constexpr double kDefaultHalfExtentM = 1999 * 30.0 / 2;
 
@@ -49,8 +52,8 @@ constexpr double kDefaultHalfExtentM = 1999 * 30.0 / 2;
 
 SyntheticLayout SyntheticLayout::scaled(double f) const {
   SyntheticLayout s = *this;
-  for (double* v : {&s.mast_hill_east_m, &s.mast_hill_north_m, &s.lake_east_m, &s.lake_north_m, &s.lake_radius_m,
-                    &s.low_ridge_north_m, &s.high_ridge_north_m})
+  for (double* v : {&s.mast_hill_east_m, &s.mast_hill_north_m, &s.lake_east_m, &s.lake_north_m,
+                    &s.lake_radius_m, &s.low_ridge_north_m, &s.high_ridge_north_m})
     *v *= f;
   return s;
 }
@@ -61,7 +64,8 @@ SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
   const SyntheticLayout& L = t.layout;
   t.heights_m.resize(std::size_t(spec.cols) * spec.rows);
   t.water.assign(t.heights_m.size(), 0);
-  const double half_w = (spec.cols - 1) * spec.spacing_m / 2, half_h = (spec.rows - 1) * spec.spacing_m / 2;
+  const double half_w = (spec.cols - 1) * spec.spacing_m / 2,
+               half_h = (spec.rows - 1) * spec.spacing_m / 2;
   const std::uint64_t seed = mix(spec.seed);
 
 #pragma omp parallel for schedule(static)
@@ -77,10 +81,12 @@ SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
            gauss(north - L.high_ridge_north_m - wander, 2500.0);
       h += (330.0 + 120.0 * fbm(seed + 31, east / 4000.0, 2.5, 3)) *
            gauss(north - L.low_ridge_north_m - 0.5 * wander, 900.0);
-      h += 420.0 * gauss(std::hypot(east - L.mast_hill_east_m, north - L.mast_hill_north_m), 1800.0);
+      h +=
+          420.0 * gauss(std::hypot(east - L.mast_hill_east_m, north - L.mast_hill_north_m), 1800.0);
       // A basin around the lake; the lake itself is flat water.
       const double lake_d = std::hypot(east - L.lake_east_m, north - L.lake_north_m);
-      const double shore = L.lake_radius_m * (1.0 + 0.25 * fbm(seed + 41, east / 2500.0, north / 2500.0, 3));
+      const double shore =
+          L.lake_radius_m * (1.0 + 0.25 * fbm(seed + 41, east / 2500.0, north / 2500.0, 3));
       h -= 220.0 * gauss(lake_d, L.lake_radius_m * 1.2);
       const std::size_t i = std::size_t(row) * spec.cols + col;
       if (lake_d < shore) {

@@ -27,7 +27,8 @@ std::optional<double> intersect_cell(const HeightField& hf, int c, int r, const 
   const double a0 = ray.ox + ray.dx * t0 - c, b0 = ray.oy + ray.dy * t0 - r;
   const double cross = h00 - h10 - h01 + h11;
   const double h_at0 = h00 + (h10 - h00) * a0 + (h01 - h00) * b0 + cross * a0 * b0;
-  const double h_slope = (h10 - h00) * ray.dx + (h01 - h00) * ray.dy + cross * (a0 * ray.dy + b0 * ray.dx);
+  const double h_slope =
+      (h10 - h00) * ray.dx + (h01 - h00) * ray.dy + cross * (a0 * ray.dy + b0 * ray.dx);
   const double h_curve = cross * ray.dx * ray.dy;
   // f(tau) = z(t0 + tau) - h(t0 + tau) = q0 + q1 tau + q2 tau^2; the ray is above while f > 0.
   const double q0 = ray.z(t0) - h_at0, q1 = ray.dz - h_slope, q2 = -h_curve;
@@ -66,7 +67,8 @@ void clip_axis(double o, double d, double lo, double hi, double& t_enter, double
 TerrainModel::TerrainModel(HeightField raw, const EarthModel& earth)
     : raw_(std::move(raw)), apparent_(raw_), earth_(earth) {
   const GridSpec& g = raw_.grid;
-  if (g.cols < 2 || g.rows < 2) throw std::invalid_argument("terrain grid needs at least 2x2 posts");
+  if (g.cols < 2 || g.rows < 2)
+    throw std::invalid_argument("terrain grid needs at least 2x2 posts");
   apparent_max_m_ = -kInf;
   apparent_min_m_ = kInf;
   for (int r = 0; r < g.rows; ++r) {
@@ -79,7 +81,8 @@ TerrainModel::TerrainModel(HeightField raw, const EarthModel& earth)
     }
   }
   if (!std::isfinite(apparent_max_m_)) throw std::invalid_argument("terrain has no valid height");
-  max_beyond_m_.assign(std::size_t(std::hypot(g.cols, g.rows)) + 2, -std::numeric_limits<float>::infinity());
+  max_beyond_m_.assign(std::size_t(std::hypot(g.cols, g.rows)) + 2,
+                       -std::numeric_limits<float>::infinity());
   for (int r = 0; r < g.rows; ++r)
     for (int c = 0; c < g.cols; ++c) {
       const float h = apparent_.at(c, r);
@@ -102,7 +105,8 @@ TerrainModel::TerrainModel(HeightField raw, const EarthModel& earth)
         missing = missing || std::isnan(v);
         m = std::max(m, v);
       }
-      base.max_m[std::size_t(r) * base.cols + c] = missing ? std::numeric_limits<float>::infinity() : m;
+      base.max_m[std::size_t(r) * base.cols + c] =
+          missing ? std::numeric_limits<float>::infinity() : m;
     }
   }
   levels_.push_back(std::move(base));
@@ -114,7 +118,8 @@ TerrainModel::TerrainModel(HeightField raw, const EarthModel& earth)
       for (int c = 0; c < coarse.cols; ++c) {
         float m = -std::numeric_limits<float>::infinity();
         for (int rr = 2 * r; rr < std::min(2 * r + 2, fine.rows); ++rr)
-          for (int cc = 2 * c; cc < std::min(2 * c + 2, fine.cols); ++cc) m = std::max(m, fine.at(cc, rr));
+          for (int cc = 2 * c; cc < std::min(2 * c + 2, fine.cols); ++cc)
+            m = std::max(m, fine.at(cc, rr));
         coarse.max_m[std::size_t(r) * coarse.cols + c] = m;
       }
     }
@@ -138,11 +143,12 @@ RayHit TerrainModel::cast_dense(const Vec3& o, const Vec3& d, double max_range_m
 template <bool kHierarchical>
 RayHit TerrainModel::march(const Vec3& o, const Vec3& d, double max_range_m) const {
   const GridSpec& g = apparent_.grid;
-  const GridRay ray{g.col_of(o.x()), g.row_of(o.y()), o.z(),
+  const GridRay ray{g.col_of(o.x()),     g.row_of(o.y()),     o.z(),
                     d.x() / g.spacing_m, d.y() / g.spacing_m, d.z()};
   const int cells_x = g.cols - 1, cells_y = g.rows - 1;
 
-  // The ray's useful interval: inside the grid, within the horizontal range, above the lowest terrain.
+  // The ray's useful interval: inside the grid, within the horizontal range, above the lowest
+  // terrain.
   double t = 0.0, t_end = kInf;
   clip_axis(ray.ox, ray.dx, 0.0, cells_x, t, t_end);
   clip_axis(ray.oy, ray.dy, 0.0, cells_y, t, t_end);
@@ -169,8 +175,10 @@ RayHit TerrainModel::march(const Vec3& o, const Vec3& d, double max_range_m) con
     const int cell_x = std::clamp(int(std::floor(px)), 0, cells_x - 1);
     const int cell_y = std::clamp(int(std::floor(py)), 0, cells_y - 1);
     const int node_x = cell_x >> level, node_y = cell_y >> level;
-    const double x_lo = double(node_x << level), x_hi = std::min(double((node_x + 1) << level), double(cells_x));
-    const double y_lo = double(node_y << level), y_hi = std::min(double((node_y + 1) << level), double(cells_y));
+    const double x_lo = double(node_x << level),
+                 x_hi = std::min(double((node_x + 1) << level), double(cells_x));
+    const double y_lo = double(node_y << level),
+                 y_hi = std::min(double((node_y + 1) << level), double(cells_y));
     double t_exit = t_end;
     if (ray.dx > 0.0) t_exit = std::min(t_exit, (x_hi - ray.ox) / ray.dx);
     if (ray.dx < 0.0) t_exit = std::min(t_exit, (x_lo - ray.ox) / ray.dx);

@@ -13,10 +13,11 @@ VirtualCamera virtual_from_pinhole(const Intrinsics& k, double z_near_m, double 
   VirtualCamera v;
   v.width_px = k.width_px;
   v.height_px = k.height_px;
-  v.x0_px = k.cx_px - k.width_px / 2.0;                                     // Eq. (9)
-  v.y0_px = k.height_px / 2.0 - k.cy_px;                                    // Eq. (10)
-  v.fovy_deg = 2.0 * std::atan(k.height_px / (2.0 * k.fy_px)) * kDegPerRad;  // Eq. (11): 2 acot(2fy/h)
-  v.aspect = (double(k.width_px) / k.height_px) * (k.fy_px / k.fx_px);      // Eq. (12)
+  v.x0_px = k.cx_px - k.width_px / 2.0;   // Eq. (9)
+  v.y0_px = k.height_px / 2.0 - k.cy_px;  // Eq. (10)
+  v.fovy_deg =
+      2.0 * std::atan(k.height_px / (2.0 * k.fy_px)) * kDegPerRad;      // Eq. (11): 2 acot(2fy/h)
+  v.aspect = (double(k.width_px) / k.height_px) * (k.fy_px / k.fx_px);  // Eq. (12)
   v.z_near_m = z_near_m;
   v.z_far_m = z_far_m;
   return v;
@@ -26,10 +27,10 @@ Intrinsics pinhole_from_virtual(const VirtualCamera& v) {
   Intrinsics k;
   k.width_px = v.width_px;
   k.height_px = v.height_px;
-  k.cx_px = v.x0_px + v.width_px / 2.0;                                          // Eq. (9)
-  k.cy_px = v.height_px / 2.0 - v.y0_px;                                         // Eq. (10)
-  k.fy_px = v.height_px / (2.0 * std::tan(v.fovy_deg / kDegPerRad / 2.0));      // Eq. (11)
-  k.fx_px = (double(v.width_px) / v.height_px) * k.fy_px / v.aspect;            // Eq. (12)
+  k.cx_px = v.x0_px + v.width_px / 2.0;                                     // Eq. (9)
+  k.cy_px = v.height_px / 2.0 - v.y0_px;                                    // Eq. (10)
+  k.fy_px = v.height_px / (2.0 * std::tan(v.fovy_deg / kDegPerRad / 2.0));  // Eq. (11)
+  k.fx_px = (double(v.width_px) / v.height_px) * k.fy_px / v.aspect;        // Eq. (12)
   return k;
 }
 

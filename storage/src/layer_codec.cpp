@@ -28,8 +28,12 @@ struct Header {
 };
 static_assert(sizeof(Header) == 32);
 
-std::uint32_t zigzag(std::int64_t v) { return std::uint32_t((v << 1) ^ (v >> 63)); }
-std::int64_t unzigzag(std::uint32_t v) { return std::int64_t(v >> 1) ^ -std::int64_t(v & 1); }
+std::uint32_t zigzag(std::int64_t v) {
+  return std::uint32_t((v << 1) ^ (v >> 63));
+}
+std::int64_t unzigzag(std::uint32_t v) {
+  return std::int64_t(v >> 1) ^ -std::int64_t(v & 1);
+}
 
 // Residual predictor shared by encoder and decoder: the left neighbour, or for the first pixel
 // of a row the first pixel of the row above.
@@ -64,13 +68,14 @@ std::int64_t quantize(T v, const Encoding& e) {
 }
 
 template <typename T>
-std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Layer& layer, ValueType type,
-                                        int zstd_level) {
+std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Layer& layer,
+                                        ValueType type, int zstd_level) {
   const std::size_t n = values.size();
   if (n > (std::size_t(1) << 28)) throw StorageError("layer '" + layer.name + "' is too large");
   if (n != std::size_t(layer.width_px) * std::size_t(layer.height_px) || layer.width_px <= 0)
     throw StorageError("layer '" + layer.name + "' has " + std::to_string(n) + " values for " +
-                       std::to_string(layer.width_px) + "x" + std::to_string(layer.height_px) + " pixels");
+                       std::to_string(layer.width_px) + "x" + std::to_string(layer.height_px) +
+                       " pixels");
   std::vector<std::uint8_t> mask((n + 7) / 8, 0);
   bool any_invalid = false;
   std::vector<std::uint32_t> residuals(n);
@@ -89,22 +94,35 @@ std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Laye
     largest = std::max(largest, residuals[i]);
     predictor.record(i, code);
   }
-  const int planes = largest < (1u << 8) ? 1 : largest < (1u << 16) ? 2 : largest < (1u << 24) ? 3 : 4;
+  const int planes = largest < (1u << 8)    ? 1
+                     : largest < (1u << 16) ? 2
+                     : largest < (1u << 24) ? 3
+                                            : 4;
 
   std::vector<std::uint8_t> payload(n * std::size_t(planes) + (any_invalid ? mask.size() : 0));
   std::uint8_t* out = payload.data();
   if (any_invalid) out = std::copy(mask.begin(), mask.end(), out);
   for (int p = 0; p < planes; ++p)
-    for (std::size_t i = 0; i < n; ++i) *out++ = std::uint8_t(residuals[i] >> (8 * p));
+    for (std::size_t i = 0; i < n; ++i)
+      *out++ = std::uint8_t(residuals[i] >> (8 * p));
 
-  Header h{kMagic, std::uint8_t(type), std::uint8_t(layer.encoding.quantization), std::uint8_t(planes),
-           std::uint8_t(any_invalid), layer.width_px, layer.height_px, layer.encoding.step, payload.size()};
+  Header h{kMagic,
+           std::uint8_t(type),
+           std::uint8_t(layer.encoding.quantization),
+           std::uint8_t(planes),
+           std::uint8_t(any_invalid),
+           layer.width_px,
+           layer.height_px,
+           layer.encoding.step,
+           payload.size()};
   const std::size_t bound = ZSTD_compressBound(payload.size());
-  if (ZSTD_isError(bound) || bound > (std::size_t(1) << 40)) throw StorageError("layer too large to compress");
+  if (ZSTD_isError(bound) || bound > (std::size_t(1) << 40))
+    throw StorageError("layer too large to compress");
   std::vector<std::uint8_t> blob(sizeof(Header) + bound);
   std::memcpy(blob.data(), &h, sizeof(Header));
-  const std::size_t packed = ZSTD_compress(blob.data() + sizeof(Header), blob.size() - sizeof(Header),
-                                           payload.data(), payload.size(), zstd_level);
+  const std::size_t packed =
+      ZSTD_compress(blob.data() + sizeof(Header), blob.size() - sizeof(Header), payload.data(),
+                    payload.size(), zstd_level);
   if (ZSTD_isError(packed)) throw StorageError(std::string("zstd: ") + ZSTD_getErrorName(packed));
   blob.resize(sizeof(Header) + packed);
   return blob;
@@ -118,7 +136,8 @@ class Dequantizer {
   Dequantizer(const Header& h, std::int64_t lo, std::int64_t hi) : h_(h), lo_(lo) {
     if (h.quantization == std::uint8_t(Quantization::log) && hi - lo < (1 << 22)) {
       table_.resize(std::size_t(hi - lo + 1));
-      for (std::int64_t c = lo; c <= hi; ++c) table_[std::size_t(c - lo)] = compute(c);
+      for (std::int64_t c = lo; c <= hi; ++c)
+        table_[std::size_t(c - lo)] = compute(c);
     }
   }
   T operator()(std::int64_t code) const {
@@ -128,9 +147,12 @@ class Dequantizer {
  private:
   T compute(std::int64_t code) const {
     switch (Quantization(h_.quantization)) {
-      case Quantization::linear: return T(double(code) * h_.step);
-      case Quantization::log: return T(std::exp(double(code) * h_.step));
-      case Quantization::exact_u8: break;
+      case Quantization::linear:
+        return T(double(code) * h_.step);
+      case Quantization::log:
+        return T(std::exp(double(code) * h_.step));
+      case Quantization::exact_u8:
+        break;
     }
     return T(code);
   }
@@ -140,10 +162,12 @@ class Dequantizer {
 };
 
 template <typename T>
-std::vector<T> decode_values(const std::string& name, const Header& h, const std::vector<std::uint8_t>& payload) {
+std::vector<T> decode_values(const std::string& name, const Header& h,
+                             const std::vector<std::uint8_t>& payload) {
   const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
   const std::size_t mask_bytes = h.has_mask ? (n + 7) / 8 : 0;
-  if (payload.size() != mask_bytes + n * h.planes) corrupt(name, "payload size does not match its header");
+  if (payload.size() != mask_bytes + n * h.planes)
+    corrupt(name, "payload size does not match its header");
   const std::uint8_t* mask = payload.data();
   const std::uint8_t* planes = payload.data() + mask_bytes;
   std::vector<std::int64_t> codes(n);
@@ -151,7 +175,8 @@ std::vector<T> decode_values(const std::string& name, const Header& h, const std
   Predictor predictor(h.width);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t r = planes[i];
-    for (int p = 1; p < h.planes; ++p) r |= std::uint32_t(planes[std::size_t(p) * n + i]) << (8 * p);
+    for (int p = 1; p < h.planes; ++p)
+      r |= std::uint32_t(planes[std::size_t(p) * n + i]) << (8 * p);
     const std::int64_t code = predictor.predict(i) + unzigzag(r);
     predictor.record(i, code);
     codes[i] = code;
@@ -175,9 +200,14 @@ std::vector<T> decode_values(const std::string& name, const Header& h, const std
 std::string Encoding::describe() const {
   std::ostringstream s;
   switch (quantization) {
-    case Quantization::exact_u8: return "u8";
-    case Quantization::linear: s << "linear:" << step; break;
-    case Quantization::log: s << "log:" << step; break;
+    case Quantization::exact_u8:
+      return "u8";
+    case Quantization::linear:
+      s << "linear:" << step;
+      break;
+    case Quantization::log:
+      s << "log:" << step;
+      break;
   }
   return s.str();
 }
@@ -211,16 +241,24 @@ Layer decode_layer(const std::string& name, const std::uint8_t* data, std::size_
       h.height <= 0 || std::int64_t(h.width) * h.height > (std::int64_t(1) << 28))
     corrupt(name, "header out of range");
   const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
-  if (h.raw_size != (h.has_mask ? (n + 7) / 8 : 0) + n * h.planes) corrupt(name, "payload size mismatch");
+  if (h.raw_size != (h.has_mask ? (n + 7) / 8 : 0) + n * h.planes)
+    corrupt(name, "payload size mismatch");
   std::vector<std::uint8_t> payload(h.raw_size);
-  const std::size_t got = ZSTD_decompress(payload.data(), payload.size(), data + sizeof(Header), size - sizeof(Header));
+  const std::size_t got =
+      ZSTD_decompress(payload.data(), payload.size(), data + sizeof(Header), size - sizeof(Header));
   if (ZSTD_isError(got) || got != payload.size()) corrupt(name, "compressed data does not decode");
 
   Layer layer{name, h.width, h.height, {}, {Quantization(h.quantization), h.step}};
   switch (ValueType(h.value_type)) {
-    case ValueType::u8: layer.values = decode_values<std::uint8_t>(name, h, payload); break;
-    case ValueType::f32: layer.values = decode_values<float>(name, h, payload); break;
-    case ValueType::f64: layer.values = decode_values<double>(name, h, payload); break;
+    case ValueType::u8:
+      layer.values = decode_values<std::uint8_t>(name, h, payload);
+      break;
+    case ValueType::f32:
+      layer.values = decode_values<float>(name, h, payload);
+      break;
+    case ValueType::f64:
+      layer.values = decode_values<double>(name, h, payload);
+      break;
   }
   return layer;
 }

@@ -29,7 +29,8 @@ MapStore MapStore::open_read_only(const std::string& path) {
   if (version == 0) throw StorageError(path + ": not a Vigil map store (no schema)");
   if (version > kSchemaVersion)
     throw StorageError(path + ": schema version " + std::to_string(version) +
-                       " is newer than this Vigil understands (" + std::to_string(kSchemaVersion) + ")");
+                       " is newer than this Vigil understands (" + std::to_string(kSchemaVersion) +
+                       ")");
   return store;
 }
 
@@ -42,7 +43,8 @@ void MapStore::migrate() {
   const int version = schema_version();
   if (version > int(detail::kMigrations.size()))
     throw StorageError(db_.path() + ": schema version " + std::to_string(version) +
-                       " is newer than this Vigil understands (" + std::to_string(kSchemaVersion) + ")");
+                       " is newer than this Vigil understands (" + std::to_string(kSchemaVersion) +
+                       ")");
   for (int step = version; step < int(detail::kMigrations.size()); ++step) {
     Transaction t(db_);
     db_.exec(detail::kMigrations[std::size_t(step)]);
@@ -53,7 +55,8 @@ void MapStore::migrate() {
 
 std::int64_t MapStore::write_layer_set(const SiteRecord& site, const CameraRecord& camera,
                                        const PresetRecord& preset, const std::string& kind,
-                                       const std::vector<Layer>& layers, const WriteOptions& options) {
+                                       const std::vector<Layer>& layers,
+                                       const WriteOptions& options) {
   if (layers.empty()) throw StorageError("a layer set needs at least one layer");
   // Compress before the transaction: the write lock is held only for the inserts.
   std::vector<std::vector<std::uint8_t>> blobs;
@@ -66,111 +69,176 @@ std::int64_t MapStore::write_layer_set(const SiteRecord& site, const CameraRecor
   Transaction t(db_);
   db_.prepare(
          "INSERT INTO sites VALUES (?1,?2,?3,?4,?5,?6,?7) ON CONFLICT(site_id) DO UPDATE SET "
-         "lat_deg=?2, lon_deg=?3, ground_elevation_m=?4, mast_height_m=?5, refraction_k=?6, max_range_m=?7")
-      .bind(1, site.site_id).bind(2, site.lat_deg).bind(3, site.lon_deg).bind(4, site.ground_elevation_m)
-      .bind(5, site.mast_height_m).bind(6, site.refraction_k).bind(7, site.max_range_m).run();
+         "lat_deg=?2, lon_deg=?3, ground_elevation_m=?4, mast_height_m=?5, refraction_k=?6, "
+         "max_range_m=?7")
+      .bind(1, site.site_id)
+      .bind(2, site.lat_deg)
+      .bind(3, site.lon_deg)
+      .bind(4, site.ground_elevation_m)
+      .bind(5, site.mast_height_m)
+      .bind(6, site.refraction_k)
+      .bind(7, site.max_range_m)
+      .run();
   db_.prepare(
-         "INSERT INTO cameras VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13) ON CONFLICT(camera_id) DO "
-         "UPDATE SET site_id=?2, width_px=?3, height_px=?4, fx_px=?5, fy_px=?6, cx_px=?7, cy_px=?8, "
+         "INSERT INTO cameras VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13) ON "
+         "CONFLICT(camera_id) DO "
+         "UPDATE SET site_id=?2, width_px=?3, height_px=?4, fx_px=?5, fy_px=?6, cx_px=?7, "
+         "cy_px=?8, "
          "k1=?9, k2=?10, p1=?11, p2=?12, k3=?13")
-      .bind(1, camera.camera_id).bind(2, camera.site_id).bind(3, camera.width_px).bind(4, camera.height_px)
-      .bind(5, camera.fx_px).bind(6, camera.fy_px).bind(7, camera.cx_px).bind(8, camera.cy_px)
-      .bind(9, camera.distortion[0]).bind(10, camera.distortion[1]).bind(11, camera.distortion[2])
-      .bind(12, camera.distortion[3]).bind(13, camera.distortion[4]).run();
+      .bind(1, camera.camera_id)
+      .bind(2, camera.site_id)
+      .bind(3, camera.width_px)
+      .bind(4, camera.height_px)
+      .bind(5, camera.fx_px)
+      .bind(6, camera.fy_px)
+      .bind(7, camera.cx_px)
+      .bind(8, camera.cy_px)
+      .bind(9, camera.distortion[0])
+      .bind(10, camera.distortion[1])
+      .bind(11, camera.distortion[2])
+      .bind(12, camera.distortion[3])
+      .bind(13, camera.distortion[4])
+      .run();
   db_.prepare(
-         "INSERT INTO presets VALUES (?1,?2,?3,?4,?5,?6,?7,?8) ON CONFLICT(camera_id, preset_id) DO UPDATE "
+         "INSERT INTO presets VALUES (?1,?2,?3,?4,?5,?6,?7,?8) ON CONFLICT(camera_id, preset_id) "
+         "DO UPDATE "
          "SET pan_deg=?3, tilt_deg=?4, roll_deg=?5, fx_px=?6, fy_px=?7, calibration_hash=?8")
-      .bind(1, preset.camera_id).bind(2, preset.preset_id).bind(3, preset.pan_deg).bind(4, preset.tilt_deg)
-      .bind(5, preset.roll_deg).bind(6, preset.fx_px).bind(7, preset.fy_px).bind(8, preset.calibration_hash)
+      .bind(1, preset.camera_id)
+      .bind(2, preset.preset_id)
+      .bind(3, preset.pan_deg)
+      .bind(4, preset.tilt_deg)
+      .bind(5, preset.roll_deg)
+      .bind(6, preset.fx_px)
+      .bind(7, preset.fy_px)
+      .bind(8, preset.calibration_hash)
       .run();
 
   auto next = db_.prepare(
-      "SELECT COALESCE(MAX(version), 0) + 1 FROM layer_sets WHERE camera_id=?1 AND preset_id=?2 AND kind=?3");
+      "SELECT COALESCE(MAX(version), 0) + 1 FROM layer_sets WHERE camera_id=?1 AND preset_id=?2 "
+      "AND kind=?3");
   next.bind(1, preset.camera_id).bind(2, preset.preset_id).bind(3, kind);
   next.step();
   const std::int64_t version = next.column_int(0);
   db_.prepare(
          "INSERT INTO layer_sets (camera_id, preset_id, kind, version, created_at, dem_source, "
          "calibration_hash, width_px, height_px) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)")
-      .bind(1, preset.camera_id).bind(2, preset.preset_id).bind(3, kind).bind(4, version)
-      .bind(5, options.created_at_utc).bind(6, options.dem_source).bind(7, preset.calibration_hash)
-      .bind(8, layers.front().width_px).bind(9, layers.front().height_px).run();
+      .bind(1, preset.camera_id)
+      .bind(2, preset.preset_id)
+      .bind(3, kind)
+      .bind(4, version)
+      .bind(5, options.created_at_utc)
+      .bind(6, options.dem_source)
+      .bind(7, preset.calibration_hash)
+      .bind(8, layers.front().width_px)
+      .bind(9, layers.front().height_px)
+      .run();
   const std::int64_t set_id = sqlite3_last_insert_rowid(db_.handle());
 
   auto insert = db_.prepare("INSERT INTO layers VALUES (?1,?2,?3,?4,?5,?6)");
   for (std::size_t k = 0; k < layers.size(); ++k) {
     insert.reset();
-    insert.bind(1, set_id).bind(2, layers[k].name).bind(3, layers[k].encoding.describe())
-        .bind(4, std::int64_t(blobs[k].size())).bind(5, checksum_hex(blobs[k].data(), blobs[k].size()))
-        .bind_blob(6, blobs[k]).run();
+    insert.bind(1, set_id)
+        .bind(2, layers[k].name)
+        .bind(3, layers[k].encoding.describe())
+        .bind(4, std::int64_t(blobs[k].size()))
+        .bind(5, checksum_hex(blobs[k].data(), blobs[k].size()))
+        .bind_blob(6, blobs[k])
+        .run();
     if (options.after_layer_written) options.after_layer_written(layers[k].name);
   }
-  db_.prepare("DELETE FROM layer_sets WHERE camera_id=?1 AND preset_id=?2 AND kind=?3 AND version <= ?4")
-      .bind(1, preset.camera_id).bind(2, preset.preset_id).bind(3, kind)
-      .bind(4, version - std::max(options.keep_versions, 1)).run();
+  db_.prepare(
+         "DELETE FROM layer_sets WHERE camera_id=?1 AND preset_id=?2 AND kind=?3 AND version <= ?4")
+      .bind(1, preset.camera_id)
+      .bind(2, preset.preset_id)
+      .bind(3, kind)
+      .bind(4, version - std::max(options.keep_versions, 1))
+      .run();
   t.commit();
   return version;
 }
 
-std::optional<PresetRecord> MapStore::preset(const std::string& camera_id, const std::string& preset_id) {
+std::optional<PresetRecord> MapStore::preset(const std::string& camera_id,
+                                             const std::string& preset_id) {
   auto s = db_.prepare(
       "SELECT pan_deg, tilt_deg, roll_deg, fx_px, fy_px, calibration_hash FROM presets "
       "WHERE camera_id=?1 AND preset_id=?2");
   s.bind(1, camera_id).bind(2, preset_id);
   if (!s.step()) return std::nullopt;
-  return PresetRecord{camera_id,          preset_id,          s.column_double(0), s.column_double(1),
-                      s.column_double(2), s.column_double(3), s.column_double(4), s.column_text(5)};
+  return PresetRecord{camera_id,          preset_id,          s.column_double(0),
+                      s.column_double(1), s.column_double(2), s.column_double(3),
+                      s.column_double(4), s.column_text(5)};
 }
 
 std::optional<CameraRecord> MapStore::camera(const std::string& camera_id) {
   auto s = db_.prepare(
-      "SELECT site_id, width_px, height_px, fx_px, fy_px, cx_px, cy_px, k1, k2, p1, p2, k3 FROM cameras "
+      "SELECT site_id, width_px, height_px, fx_px, fy_px, cx_px, cy_px, k1, k2, p1, p2, k3 FROM "
+      "cameras "
       "WHERE camera_id=?1");
   s.bind(1, camera_id);
   if (!s.step()) return std::nullopt;
-  CameraRecord c{camera_id, s.column_text(0), int(s.column_int(1)), int(s.column_int(2)),
-                 s.column_double(3), s.column_double(4), s.column_double(5), s.column_double(6), {}};
-  for (int k = 0; k < 5; ++k) c.distortion[std::size_t(k)] = s.column_double(7 + k);
+  CameraRecord c{camera_id,
+                 s.column_text(0),
+                 int(s.column_int(1)),
+                 int(s.column_int(2)),
+                 s.column_double(3),
+                 s.column_double(4),
+                 s.column_double(5),
+                 s.column_double(6),
+                 {}};
+  for (int k = 0; k < 5; ++k)
+    c.distortion[std::size_t(k)] = s.column_double(7 + k);
   return c;
 }
 
 std::optional<SiteRecord> MapStore::site(const std::string& site_id) {
   auto s = db_.prepare(
-      "SELECT lat_deg, lon_deg, ground_elevation_m, mast_height_m, refraction_k, max_range_m FROM sites "
+      "SELECT lat_deg, lon_deg, ground_elevation_m, mast_height_m, refraction_k, max_range_m FROM "
+      "sites "
       "WHERE site_id=?1");
   s.bind(1, site_id);
   if (!s.step()) return std::nullopt;
-  return SiteRecord{site_id,           s.column_double(0), s.column_double(1), s.column_double(2),
-                    s.column_double(3), s.column_double(4), s.column_double(5)};
+  return SiteRecord{site_id,
+                    s.column_double(0),
+                    s.column_double(1),
+                    s.column_double(2),
+                    s.column_double(3),
+                    s.column_double(4),
+                    s.column_double(5)};
 }
 
 std::vector<PresetRecord> MapStore::presets() {
   std::vector<PresetRecord> out;
   auto s = db_.prepare("SELECT camera_id, preset_id FROM presets ORDER BY camera_id, preset_id");
-  while (s.step()) out.push_back(*preset(s.column_text(0), s.column_text(1)));
+  while (s.step())
+    out.push_back(*preset(s.column_text(0), s.column_text(1)));
   return out;
 }
 
-std::optional<LayerSetInfo> MapStore::latest_set(const std::string& camera_id, const std::string& preset_id,
+std::optional<LayerSetInfo> MapStore::latest_set(const std::string& camera_id,
+                                                 const std::string& preset_id,
                                                  const std::string& kind) {
   auto s = db_.prepare(
-      "SELECT s.set_id, s.version, s.created_at, s.dem_source, s.calibration_hash, s.width_px, s.height_px, "
+      "SELECT s.set_id, s.version, s.created_at, s.dem_source, s.calibration_hash, s.width_px, "
+      "s.height_px, "
       "(SELECT COALESCE(SUM(stored_bytes), 0) FROM layers l WHERE l.set_id = s.set_id) "
-      "FROM layer_sets s WHERE camera_id=?1 AND preset_id=?2 AND kind=?3 ORDER BY version DESC LIMIT 1");
+      "FROM layer_sets s WHERE camera_id=?1 AND preset_id=?2 AND kind=?3 ORDER BY version DESC "
+      "LIMIT 1");
   s.bind(1, camera_id).bind(2, preset_id).bind(3, kind);
   if (!s.step()) return std::nullopt;
-  return LayerSetInfo{s.column_int(0),      s.column_int(1),       kind,
-                      s.column_text(2),     s.column_text(3),      s.column_text(4),
+  return LayerSetInfo{s.column_int(0),      s.column_int(1),      kind,
+                      s.column_text(2),     s.column_text(3),     s.column_text(4),
                       int(s.column_int(5)), int(s.column_int(6)), std::size_t(s.column_int(7))};
 }
 
 std::vector<Layer> MapStore::read_layers(const std::string& camera_id, const std::string& preset_id,
-                                         const std::string& kind, const std::vector<std::string>& names) {
+                                         const std::string& kind,
+                                         const std::vector<std::string>& names) {
   // One read transaction: the set and its layers come from the same snapshot.
   Transaction snapshot(db_, false);
   const auto set = latest_set(camera_id, preset_id, kind);
   if (!set)
-    throw StorageError("no " + kind + " layers for camera '" + camera_id + "' preset '" + preset_id + "'");
+    throw StorageError("no " + kind + " layers for camera '" + camera_id + "' preset '" +
+                       preset_id + "'");
   auto s = db_.prepare("SELECT name, checksum, data FROM layers WHERE set_id=?1 ORDER BY name");
   s.bind(1, set->set_id);
   std::vector<Layer> out;
@@ -184,23 +252,25 @@ std::vector<Layer> MapStore::read_layers(const std::string& camera_id, const std
     out.push_back(decode_layer(name, blob.data(), blob.size()));
   }
   for (const auto& wanted : names) {
-    const bool found = std::any_of(out.begin(), out.end(), [&](const Layer& l) { return l.name == wanted; });
-    if (!found) throw StorageError("layer '" + wanted + "' not stored for camera '" + camera_id + "' preset '" +
-                                   preset_id + "'");
+    const bool found =
+        std::any_of(out.begin(), out.end(), [&](const Layer& l) { return l.name == wanted; });
+    if (!found)
+      throw StorageError("layer '" + wanted + "' not stored for camera '" + camera_id +
+                         "' preset '" + preset_id + "'");
   }
   snapshot.commit();
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> MapStore::layer_checksums(const std::string& camera_id,
-                                                                           const std::string& preset_id,
-                                                                           const std::string& kind) {
+std::vector<std::pair<std::string, std::string>> MapStore::layer_checksums(
+    const std::string& camera_id, const std::string& preset_id, const std::string& kind) {
   std::vector<std::pair<std::string, std::string>> out;
   const auto set = latest_set(camera_id, preset_id, kind);
   if (!set) return out;
   auto s = db_.prepare("SELECT name, checksum FROM layers WHERE set_id=?1 ORDER BY name");
   s.bind(1, set->set_id);
-  while (s.step()) out.emplace_back(s.column_text(0), s.column_text(1));
+  while (s.step())
+    out.emplace_back(s.column_text(0), s.column_text(1));
   return out;
 }
 

@@ -8,11 +8,15 @@ namespace vigil::storage {
 namespace {
 
 template <typename T>
-const std::vector<T>& find_values(const std::vector<Layer>& layers, const char* name, int w, int h) {
-  const auto it = std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == name; });
-  if (it == layers.end()) throw StorageError(std::string("geometry layer '") + name + "' is missing");
+const std::vector<T>& find_values(const std::vector<Layer>& layers, const char* name, int w,
+                                  int h) {
+  const auto it =
+      std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == name; });
+  if (it == layers.end())
+    throw StorageError(std::string("geometry layer '") + name + "' is missing");
   const auto* values = std::get_if<std::vector<T>>(&it->values);
-  if (!values) throw StorageError(std::string("geometry layer '") + name + "' has the wrong value type");
+  if (!values)
+    throw StorageError(std::string("geometry layer '") + name + "' has the wrong value type");
   if (it->width_px != w || it->height_px != h)
     throw StorageError(std::string("geometry layer '") + name + "' differs in size from 'class'");
   return *values;
@@ -36,7 +40,8 @@ std::vector<Layer> geometry_layers(const maps::PresetMaps& m) {
 }
 
 maps::PresetMaps preset_maps_from_layers(const std::vector<Layer>& layers) {
-  const auto cls = std::find_if(layers.begin(), layers.end(), [](const Layer& l) { return l.name == "class"; });
+  const auto cls =
+      std::find_if(layers.begin(), layers.end(), [](const Layer& l) { return l.name == "class"; });
   if (cls == layers.end()) throw StorageError("geometry layer 'class' is missing");
   maps::PresetMaps m;
   m.width_px = cls->width_px;
@@ -45,7 +50,8 @@ maps::PresetMaps preset_maps_from_layers(const std::vector<Layer>& layers) {
   m.pixel_class.resize(classes.size());
   for (std::size_t i = 0; i < classes.size(); ++i) {
     if (classes[i] > std::uint8_t(maps::PixelClass::water))
-      throw StorageError("geometry layer 'class' holds an unknown class " + std::to_string(classes[i]));
+      throw StorageError("geometry layer 'class' holds an unknown class " +
+                         std::to_string(classes[i]));
     m.pixel_class[i] = maps::PixelClass(classes[i]);
   }
   m.lat_deg = find_values<double>(layers, "lat", m.width_px, m.height_px);

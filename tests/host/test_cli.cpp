@@ -15,13 +15,17 @@ namespace {
 
 const std::string kVigil = VIGIL_BINARY;
 
-void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 std::string site_at(double lat, double lon, const std::string& extra = "") {
-  return "[site]\nid = \"t\"\nlat_deg = " + std::to_string(lat) + "\nlon_deg = " + std::to_string(lon) +
-         "\nmast_height_m = 20\n" + extra +
-         "\n[terrain]\nmax_range_m = 3000\n\n[[cameras]]\nid = \"cam0\"\nwidth_px = 120\nheight_px = 68\n"
-         "fx_px = 142.3\nfy_px = 142.3\ncx_px = 60\ncy_px = 34\n\n[[cameras.presets]]\nid = \"east\"\n"
+  return "[site]\nid = \"t\"\nlat_deg = " + std::to_string(lat) +
+         "\nlon_deg = " + std::to_string(lon) + "\nmast_height_m = 20\n" + extra +
+         "\n[terrain]\nmax_range_m = 3000\n\n[[cameras]]\nid = \"cam0\"\nwidth_px = 120\nheight_px "
+         "= 68\n"
+         "fx_px = 142.3\nfy_px = 142.3\ncx_px = 60\ncy_px = 34\n\n[[cameras.presets]]\nid = "
+         "\"east\"\n"
          "pan_deg = 90\ntilt_deg = -8\n";
 }
 
@@ -29,13 +33,15 @@ std::string site_at(double lat, double lon, const std::string& extra = "") {
 
 TEST_CASE("generate, build, query and export on synthetic terrain", "[cli]") {
   TempDir dir;
-  const auto gen = run_command(kVigil + " terrain generate --size 400 --seed 3 --out " + dir.file("t.tif"));
+  const auto gen =
+      run_command(kVigil + " terrain generate --size 400 --seed 3 --out " + dir.file("t.tif"));
   REQUIRE(gen.exit_code == 0);
-  const auto build = run_command(kVigil + " maps build --site " + dir.file("t.site.toml") + " --dem " +
-                                 dir.file("t.tif") + " --out " + dir.file("maps.db"));
+  const auto build = run_command(kVigil + " maps build --site " + dir.file("t.site.toml") +
+                                 " --dem " + dir.file("t.tif") + " --out " + dir.file("maps.db"));
   INFO(build.output);
   REQUIRE(build.exit_code == 0);
-  CHECK_THAT(build.output, Catch::Contains("cam0/p01: terrain") && Catch::Contains("distance min/median/max"));
+  CHECK_THAT(build.output,
+             Catch::Contains("cam0/p01: terrain") && Catch::Contains("distance min/median/max"));
 
   const auto query = run_command(kVigil + " maps query --db " + dir.file("maps.db") +
                                  " --camera cam0 --preset p01 --pixel 600,600");
@@ -57,19 +63,22 @@ TEST_CASE("generate, build, query and export on synthetic terrain", "[cli]") {
   CHECK(js["lat"].is_null());
 
   for (const std::string layer : {"distance", "coverage", "class", "lat", "lon", "elevation"}) {
-    REQUIRE(run_command(kVigil + " maps export --db " + dir.file("maps.db") + " --camera cam0 --preset p01 --layer " +
-                        layer + " --out " + dir.file(layer + ".png"))
+    REQUIRE(run_command(kVigil + " maps export --db " + dir.file("maps.db") +
+                        " --camera cam0 --preset p01 --layer " + layer + " --out " +
+                        dir.file(layer + ".png"))
                 .exit_code == 0);
   }
   REQUIRE(run_command(kVigil + " maps export --db " + dir.file("maps.db") +
-                      " --camera cam0 --preset p01 --layer distance --out " + dir.file("distance.tif"))
+                      " --camera cam0 --preset p01 --layer distance --out " +
+                      dir.file("distance.tif"))
               .exit_code == 0);
   GDALAllRegister();
   GDALDataset* tif = GDALDataset::Open(dir.file("distance.tif").c_str(), GDAL_OF_RASTER);
   REQUIRE(tif);
   CHECK(tif->GetRasterXSize() == 1200);
   float value = 0;
-  REQUIRE(tif->GetRasterBand(1)->RasterIO(GF_Read, 600, 600, 1, 1, &value, 1, 1, GDT_Float32, 0, 0) == CE_None);
+  REQUIRE(tif->GetRasterBand(1)->RasterIO(GF_Read, 600, 600, 1, 1, &value, 1, 1, GDT_Float32, 0,
+                                          0) == CE_None);
   CHECK(value == Approx(j["distance_m"].get<double>()).epsilon(1e-6));
   GDALClose(tif);
   GDALDataset* png = GDALDataset::Open(dir.file("coverage.png").c_str(), GDAL_OF_RASTER);
@@ -81,14 +90,15 @@ TEST_CASE("generate, build, query and export on synthetic terrain", "[cli]") {
 TEST_CASE("the same seed gives the same terrain, another seed another", "[cli]") {
   TempDir dir;
   for (const auto& [name, seed] : {std::pair{"a", 5}, std::pair{"b", 5}, std::pair{"c", 6}})
-    REQUIRE(run_command(kVigil + " terrain generate --size 128 --seed " + std::to_string(seed) + " --out " +
-                        dir.file(std::string(name) + ".tif"))
+    REQUIRE(run_command(kVigil + " terrain generate --size 128 --seed " + std::to_string(seed) +
+                        " --out " + dir.file(std::string(name) + ".tif"))
                 .exit_code == 0);
   auto read_all = [&](const std::string& name) {
     GDALAllRegister();
     GDALDataset* d = GDALDataset::Open(dir.file(name).c_str(), GDAL_OF_RASTER);
     std::vector<float> v(128 * 128);
-    REQUIRE(d->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, 128, 128, v.data(), 128, 128, GDT_Float32, 0, 0) == CE_None);
+    REQUIRE(d->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, 128, 128, v.data(), 128, 128, GDT_Float32,
+                                          0, 0) == CE_None);
     GDALClose(d);
     return v;
   };
@@ -102,8 +112,8 @@ TEST_CASE("bad input: a clear error and a non-zero exit", "[cli]") {
                                  [](double, double) { return 100.0; });
   auto build = [&](const std::string& site_text, const std::string& dem) {
     write_file(dir.file("site.toml"), site_text);
-    return run_command(kVigil + " maps build --site " + dir.file("site.toml") + " --dem " + dem + " --out " +
-                       dir.file("maps.db"));
+    return run_command(kVigil + " maps build --site " + dir.file("site.toml") + " --dem " + dem +
+                       " --out " + dir.file("maps.db"));
   };
   SECTION("invalid TOML") {
     const auto r = build("[site\nid = 1\n", dir.file("dem.tif"));
@@ -115,7 +125,8 @@ TEST_CASE("bad input: a clear error and a non-zero exit", "[cli]") {
     text.replace(text.find("tilt_deg = -8"), 13, "tilt_deg = 95");
     const auto r = build(text, dir.file("dem.tif"));
     CHECK(r.exit_code != 0);
-    CHECK_THAT(r.output, Catch::Contains("site.toml:22:") && Catch::Contains("tilt_deg = 95 is outside [-90, 90]"));
+    CHECK_THAT(r.output, Catch::Contains("site.toml:22:") &&
+                             Catch::Contains("tilt_deg = 95 is outside [-90, 90]"));
   }
   SECTION("a site outside every DEM") {
     const auto r = build(site_at(46.0, 15.0), dir.file("dem.tif"));
@@ -135,15 +146,17 @@ TEST_CASE("bad input: a clear error and a non-zero exit", "[cli]") {
   }
   SECTION("an unknown preset") {
     write_file(dir.file("site.toml"), site_at(45.0, 15.0));
-    const auto r = run_command(kVigil + " maps build --site " + dir.file("site.toml") + " --dem " + dir.file("dem.tif") +
-                               " --out " + dir.file("maps.db") + " --preset nope");
+    const auto r =
+        run_command(kVigil + " maps build --site " + dir.file("site.toml") + " --dem " +
+                    dir.file("dem.tif") + " --out " + dir.file("maps.db") + " --preset nope");
     CHECK(r.exit_code != 0);
     CHECK_THAT(r.output, Catch::Contains("no preset 'nope'"));
   }
   SECTION("query outside the image, a bad pixel, an unknown preset") {
     REQUIRE(build(site_at(45.0, 15.0), dir.file("dem.tif")).exit_code == 0);
     const std::string q = kVigil + " maps query --db " + dir.file("maps.db") + " --camera cam0 ";
-    CHECK_THAT(run_command(q + "--preset east --pixel 500,5").output, Catch::Contains("outside the 120x68 image"));
+    CHECK_THAT(run_command(q + "--preset east --pixel 500,5").output,
+               Catch::Contains("outside the 120x68 image"));
     CHECK(run_command(q + "--preset east --pixel 5x5").exit_code != 0);
     const auto r = run_command(q + "--preset west --pixel 5,5");
     CHECK(r.exit_code != 0);
@@ -157,8 +170,8 @@ TEST_CASE("a DEM covering part of the view: those pixels are beyond and counted"
   vigil::test::write_test_raster(dir.file("dem.tif"), 4326, 14.95, 45.05, 0.0005, 111, 201,
                                  [](double, double) { return 100.0; });
   write_file(dir.file("site.toml"), site_at(45.0, 15.0));
-  const auto r = run_command(kVigil + " maps build --site " + dir.file("site.toml") + " --dem " + dir.file("dem.tif") +
-                             " --out " + dir.file("maps.db"));
+  const auto r = run_command(kVigil + " maps build --site " + dir.file("site.toml") + " --dem " +
+                             dir.file("dem.tif") + " --out " + dir.file("maps.db"));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto pos = r.output.find("beyond ");

@@ -113,11 +113,14 @@ TEST_CASE("wrong types, unknown keys and duplicates are refused", "[site_file]")
              Catch::StartsWith("site.toml:14:") && Catch::Contains("width_px must be an integer"));
   CHECK_THAT(error_of(replace(kValid, "roll_deg = 0.0", "rol_deg = 0.0")),
              Catch::StartsWith("site.toml:26:") && Catch::Contains("unknown key 'rol_deg'"));
-  CHECK_THAT(error_of(replace(kValid, "id = \"p02\"", "id = \"p01\"")), Catch::Contains("'p01' appears twice"));
-  CHECK_THAT(error_of(replace(kValid, "distortion = [0.1, -0.01, 0.0, 0.0, 0.001]", "distortion = [0.1]")),
-             Catch::StartsWith("site.toml:20:") && Catch::Contains("[k1, k2, p1, p2, k3]"));
+  CHECK_THAT(error_of(replace(kValid, "id = \"p02\"", "id = \"p01\"")),
+             Catch::Contains("'p01' appears twice"));
+  CHECK_THAT(
+      error_of(replace(kValid, "distortion = [0.1, -0.01, 0.0, 0.0, 0.001]", "distortion = [0.1]")),
+      Catch::StartsWith("site.toml:20:") && Catch::Contains("[k1, k2, p1, p2, k3]"));
   CHECK_THAT(error_of(replace(kValid, "lat_deg = 47.5065", "lat_deg = 97.5")),
-             Catch::StartsWith("site.toml:3:") && Catch::Contains("site.lat_deg = 97.5 is outside [-90, 90]"));
+             Catch::StartsWith("site.toml:3:") &&
+                 Catch::Contains("site.lat_deg = 97.5 is outside [-90, 90]"));
 }
 
 TEST_CASE("a file without cameras or site is refused", "[site_file]") {

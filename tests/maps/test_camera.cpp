@@ -25,7 +25,8 @@ cv::Point2d opencv_project(const Camera& cam, const Vec3& world) {
   const Mat3& r = cam.world_to_camera();
   cv::Mat rotation(3, 3, CV_64F);
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) rotation.at<double>(i, j) = r(i, j);
+    for (int j = 0; j < 3; ++j)
+      rotation.at<double>(i, j) = r(i, j);
   cv::Mat rvec;
   cv::Rodrigues(rotation, rvec);
   const Vec3 t = -(r * cam.position_enu_m());
@@ -42,9 +43,11 @@ cv::Point2d opencv_project(const Camera& cam, const Vec3& world) {
 
 void check_against_opencv(const Intrinsics& k) {
   std::mt19937 rng(42);
-  std::uniform_real_distribution<double> angle(-180, 180), tilt(-30, 30), roll(-20, 20), offset(-1.0, 1.0);
+  std::uniform_real_distribution<double> angle(-180, 180), tilt(-30, 30), roll(-20, 20),
+      offset(-1.0, 1.0);
   for (int trial = 0; trial < 200; ++trial) {
-    const Camera cam(k, {angle(rng), tilt(rng), roll(rng)}, Vec3(offset(rng) * 100, offset(rng) * 100, 500));
+    const Camera cam(k, {angle(rng), tilt(rng), roll(rng)},
+                     Vec3(offset(rng) * 100, offset(rng) * 100, 500));
     // A point in front of the camera, within about the field of view.
     const Vec3 dir = cam.ray_direction(600 + offset(rng) * 500, 338 + offset(rng) * 300);
     const Vec3 world = cam.position_enu_m() + (1000 + 30000 * std::abs(offset(rng))) * dir;

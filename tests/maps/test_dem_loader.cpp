@@ -43,7 +43,8 @@ TEST_CASE("a UTM DEM is resampled into the local frame exactly where it is linea
       int zone;
       bool north;
       double x, y;
-      GeographicLib::UTMUPS::Forward(geo.x(), geo.y(), zone, north, x, y, 33);  // independent of PROJ
+      GeographicLib::UTMUPS::Forward(geo.x(), geo.y(), zone, north, x, y,
+                                     33);  // independent of PROJ
       CHECK(raw.at(c, r) == Approx(plane(x, y)).margin(0.02));
       ++checked;
     }
@@ -54,13 +55,17 @@ TEST_CASE("tiles are mosaicked in the order given; no-data is explicit", "[dem]"
   TempDir dir;
   // Geographic tiles: west of 15 E at 100 m, east at 200 m; a third tile overlapping the west
   // one at 300 m comes last and must not win; a hole of no-data in the east tile.
-  write_test_raster(dir.file("west.tif"), 4326, 14.9, 45.1, 0.0005, 201, 401, [](double, double) { return 100.0; });
-  write_test_raster(dir.file("east.tif"), 4326, 15.0, 45.1, 0.0005, 201, 401, [](double lon, double lat) {
-    return (lon > 15.02 && lon < 15.025 && lat > 44.99 && lat < 45.01) ? kNaN : 200.0;
-  });
-  write_test_raster(dir.file("over.tif"), 4326, 14.9, 45.1, 0.0005, 201, 401, [](double, double) { return 300.0; });
-  const SiteTerrain t = load_site_terrain({dir.file("west.tif"), dir.file("east.tif"), dir.file("over.tif")}, 45.0,
-                                          15.0, short_range());
+  write_test_raster(dir.file("west.tif"), 4326, 14.9, 45.1, 0.0005, 201, 401,
+                    [](double, double) { return 100.0; });
+  write_test_raster(
+      dir.file("east.tif"), 4326, 15.0, 45.1, 0.0005, 201, 401, [](double lon, double lat) {
+        return (lon > 15.02 && lon < 15.025 && lat > 44.99 && lat < 45.01) ? kNaN : 200.0;
+      });
+  write_test_raster(dir.file("over.tif"), 4326, 14.9, 45.1, 0.0005, 201, 401,
+                    [](double, double) { return 300.0; });
+  const SiteTerrain t =
+      load_site_terrain({dir.file("west.tif"), dir.file("east.tif"), dir.file("over.tif")}, 45.0,
+                        15.0, short_range());
   const auto& raw = t.model.raw();
   int west = 0, east = 0, holes = 0;
   for (int r = 0; r < raw.grid.rows; ++r)
@@ -85,7 +90,8 @@ TEST_CASE("tiles are mosaicked in the order given; no-data is explicit", "[dem]"
 
 TEST_CASE("a site outside every DEM is an error naming the DEMs", "[dem]") {
   TempDir dir;
-  write_test_raster(dir.file("far.tif"), 4326, 20.0, 50.0, 0.001, 50, 50, [](double, double) { return 1.0; });
+  write_test_raster(dir.file("far.tif"), 4326, 20.0, 50.0, 0.001, 50, 50,
+                    [](double, double) { return 1.0; });
   try {
     load_site_terrain({dir.file("far.tif")}, 45.0, 15.0, short_range());
     FAIL("no error");
@@ -103,16 +109,21 @@ TEST_CASE("an unreadable DEM is an error naming the file", "[dem]") {
   } catch (const InputError& e) {
     CHECK_THAT(e.what(), Catch::Contains("junk.tif") && Catch::Contains("cannot read"));
   }
-  CHECK_THROWS_AS(load_site_terrain({dir.file("missing.tif")}, 45.0, 15.0, short_range()), InputError);
+  CHECK_THROWS_AS(load_site_terrain({dir.file("missing.tif")}, 45.0, 15.0, short_range()),
+                  InputError);
 }
 
-TEST_CASE("a DEM covering part of the view leaves the rest beyond, and the summary counts it", "[dem]") {
+TEST_CASE("a DEM covering part of the view leaves the rest beyond, and the summary counts it",
+          "[dem]") {
   TempDir dir;
   // The DEM stops 1.6 km east of the mast, 3.9 km west of it.
-  write_test_raster(dir.file("half.tif"), 4326, 14.95, 45.05, 0.0002, 351, 501, [](double, double) { return 0.0; });
+  write_test_raster(dir.file("half.tif"), 4326, 14.95, 45.05, 0.0002, 351, 501,
+                    [](double, double) { return 0.0; });
   const SiteTerrain t = load_site_terrain({dir.file("half.tif")}, 45.0, 15.0, short_range());
-  const Camera east(Intrinsics{200, 100, 200, 200, 100, 50, {}}, {90.0, -5.0, 0.0}, Vec3(0, 0, 200));
-  const Camera west(Intrinsics{200, 100, 200, 200, 100, 50, {}}, {270.0, -5.0, 0.0}, Vec3(0, 0, 200));
+  const Camera east(Intrinsics{200, 100, 200, 200, 100, 50, {}}, {90.0, -5.0, 0.0},
+                    Vec3(0, 0, 200));
+  const Camera west(Intrinsics{200, 100, 200, 200, 100, 50, {}}, {270.0, -5.0, 0.0},
+                    Vec3(0, 0, 200));
   CastOptions o;
   o.max_range_m = 3000;
   const MapSummary se = summarize(build_preset_maps(east, t, o));
@@ -127,13 +138,15 @@ TEST_CASE("a DEM covering part of the view leaves the rest beyond, and the summa
 
 TEST_CASE("a water raster marks ground points as water", "[dem]") {
   TempDir dir;
-  write_test_raster(dir.file("dem.tif"), 4326, 14.95, 45.05, 0.0005, 201, 201, [](double, double) { return 0.0; });
+  write_test_raster(dir.file("dem.tif"), 4326, 14.95, 45.05, 0.0005, 201, 201,
+                    [](double, double) { return 0.0; });
   write_test_raster(dir.file("water.tif"), 4326, 14.95, 45.05, 0.0005, 201, 201,
                     [](double, double lat) { return lat > 45.005 ? 1.0 : 0.0; });
   TerrainLoadOptions o = short_range();
   o.water_raster = dir.file("water.tif");
   const SiteTerrain t = load_site_terrain({dir.file("dem.tif")}, 45.0, 15.0, o);
-  const Camera north(Intrinsics{100, 100, 100, 100, 50, 50, {}}, {0.0, -10.0, 0.0}, Vec3(0, 0, 100));
+  const Camera north(Intrinsics{100, 100, 100, 100, 50, 50, {}}, {0.0, -10.0, 0.0},
+                     Vec3(0, 0, 100));
   CastOptions cast;
   cast.max_range_m = 3000;
   const PresetMaps m = build_preset_maps(north, t, cast);

@@ -18,7 +18,8 @@ TEST_CASE("the local frame measures geodesic distance and true azimuth", "[geode
       geod.Direct(47.5065, 9.7802, azimuth, distance, lat, lon);
       const auto en = frame.forward(lat, lon);
       CHECK(en.norm() == Approx(distance).epsilon(1e-9));
-      CHECK(std::atan2(en.x(), en.y()) * 180 / M_PI == Approx(azimuth > 180 ? azimuth - 360 : azimuth).margin(1e-7));
+      CHECK(std::atan2(en.x(), en.y()) * 180 / M_PI ==
+            Approx(azimuth > 180 ? azimuth - 360 : azimuth).margin(1e-7));
       const auto back = frame.reverse(en.x(), en.y());
       CHECK(back.x() == Approx(lat).margin(1e-10));
       CHECK(back.y() == Approx(lon).margin(1e-10));
@@ -33,7 +34,8 @@ TEST_CASE("the lattice interpolates the frame's geodetic coordinates to millimet
   for (double e = -39990; e < 40000; e += 1237.7)
     for (double n = -39990; n < 40000; n += 911.3) {
       const auto exact = frame.reverse(e, n), approx = lattice.at(e, n);
-      const double dn = (approx.x() - exact.x()) * 111000, de = (approx.y() - exact.y()) * 111000 * std::cos(0.76);
+      const double dn = (approx.x() - exact.x()) * 111000,
+                   de = (approx.y() - exact.y()) * 111000 * std::cos(0.76);
       worst_m = std::max(worst_m, std::hypot(dn, de));
     }
   CHECK(worst_m < 0.01);
@@ -55,9 +57,11 @@ TEST_CASE("curvature drop matches the effective radius and the ECEF chord", "[ge
   GeographicLib::Geodesic::WGS84().Direct(47.5, 9.8, 260, 30000, lat2, lon2);
   const double chord = chord_distance_m({47.5, 9.8, 0}, {lat2, lon2, 0});
   CHECK(chord == Approx(30000 - 0.028).margin(0.01));
-  CHECK(chord_distance_m({47.5, 9.8, 400}, {lat2, lon2, 400}) == Approx(30000 * (1 + 400 / 6.37e6)).margin(0.05));
+  CHECK(chord_distance_m({47.5, 9.8, 400}, {lat2, lon2, 400}) ==
+        Approx(30000 * (1 + 400 / 6.37e6)).margin(0.05));
 }
 
 TEST_CASE("Gaussian radius of WGS84 at 45 degrees", "[geodesy]") {
-  CHECK(gaussian_radius_m(45.0) == Approx(6378137.0 * std::sqrt(1 - 0.00669438) / (1 - 0.00669438 * 0.5)).epsilon(1e-9));
+  CHECK(gaussian_radius_m(45.0) ==
+        Approx(6378137.0 * std::sqrt(1 - 0.00669438) / (1 - 0.00669438 * 0.5)).epsilon(1e-9));
 }

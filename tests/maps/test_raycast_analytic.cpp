@@ -12,11 +12,13 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-HeightField grid_of(double half_m, double spacing_m, const std::function<double(double, double)>& h) {
+HeightField grid_of(double half_m, double spacing_m,
+                    const std::function<double(double, double)>& h) {
   const int n = int(std::round(2 * half_m / spacing_m)) + 1;
   HeightField f(GridSpec{-half_m, -half_m, spacing_m, n, n}, 0.0f);
   for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) f.at(c, r) = float(h(f.grid.east_of(c), f.grid.north_of(r)));
+    for (int c = 0; c < n; ++c)
+      f.at(c, r) = float(h(f.grid.east_of(c), f.grid.north_of(r)));
   return f;
 }
 
@@ -30,10 +32,13 @@ SiteTerrain terrain_of(HeightField f, const EarthModel& earth = flat_earth()) {
   return make_site_terrain(45.0, 15.0, std::move(f), earth, "analytic");
 }
 
-Intrinsics small_camera() { return {160, 90, 150.0, 150.0, 80.0, 45.0, {}}; }
+Intrinsics small_camera() {
+  return {160, 90, 150.0, 150.0, 80.0, 45.0, {}};
+}
 
 // Casts one ray both ways and checks that they agree.
-RayHit cast_both(const SiteTerrain& t, const Vec3& origin, const Vec3& dir, double range_m = 40000) {
+RayHit cast_both(const SiteTerrain& t, const Vec3& origin, const Vec3& dir,
+                 double range_m = 40000) {
   const RayHit fast = t.model.cast(origin, dir.normalized(), range_m);
   const RayHit dense = t.model.cast_dense(origin, dir.normalized(), range_m);
   REQUIRE(fast.outcome == dense.outcome);
@@ -43,7 +48,8 @@ RayHit cast_both(const SiteTerrain& t, const Vec3& origin, const Vec3& dir, doub
 
 Vec3 direction(double pan_deg, double elevation_deg) {
   return {std::sin(pan_deg * kDeg) * std::cos(elevation_deg * kDeg),
-          std::cos(pan_deg * kDeg) * std::cos(elevation_deg * kDeg), std::sin(elevation_deg * kDeg)};
+          std::cos(pan_deg * kDeg) * std::cos(elevation_deg * kDeg),
+          std::sin(elevation_deg * kDeg)};
 }
 
 }  // namespace
@@ -86,10 +92,12 @@ TEST_CASE("a downward ray that runs out of range is beyond", "[raycast]") {
   CHECK(cast_both(t, Vec3(0, 0, 1000), direction(10, -1), 4000).outcome == RayOutcome::beyond);
 }
 
-TEST_CASE("a wall: a horizontal ray meets a steep ramp where the ramp has its height", "[raycast]") {
+TEST_CASE("a wall: a horizontal ray meets a steep ramp where the ramp has its height",
+          "[raycast]") {
   // Ground at 0 up to north = 1000 m, a ramp to 500 m over one 10 m cell, a plateau behind.
-  const SiteTerrain t = terrain_of(
-      grid_of(3000, 10, [](double, double n) { return n <= 1000 ? 0.0 : n >= 1010 ? 500.0 : (n - 1000) * 50.0; }));
+  const SiteTerrain t = terrain_of(grid_of(3000, 10, [](double, double n) {
+    return n <= 1000 ? 0.0 : n >= 1010 ? 500.0 : (n - 1000) * 50.0;
+  }));
   const RayHit hit = cast_both(t, Vec3(0, 0, 100), direction(0, 0));
   REQUIRE(hit.outcome == RayOutcome::terrain);
   CHECK(hit.t_m == Approx(1002.0).epsilon(1e-9));  // 100 m up the 50 m/m ramp
@@ -100,8 +108,9 @@ TEST_CASE("a wall: a horizontal ray meets a steep ramp where the ramp has its he
 
 TEST_CASE("a cone: rays towards the apex meet its flank at the expected radius", "[raycast]") {
   // h = 600 - 0.3 r around (0, 3000); a horizontal ray at 150 m meets it where r = 1500.
-  const SiteTerrain t = terrain_of(
-      grid_of(6000, 5, [](double e, double n) { return std::max(0.0, 600.0 - 0.3 * std::hypot(e, n - 3000)); }));
+  const SiteTerrain t = terrain_of(grid_of(6000, 5, [](double e, double n) {
+    return std::max(0.0, 600.0 - 0.3 * std::hypot(e, n - 3000));
+  }));
   const RayHit hit = cast_both(t, Vec3(0, 0, 150), direction(0, 0));
   REQUIRE(hit.outcome == RayOutcome::terrain);
   CHECK(hit.t_m == Approx(1500.0).margin(0.5));  // bilinear facets of a 5 m grid, near the axis
@@ -109,7 +118,8 @@ TEST_CASE("a cone: rays towards the apex meet its flank at the expected radius",
   CHECK(cast_both(t, Vec3(-2000, 0, 150), direction(0, 0)).outcome == RayOutcome::sky);
 }
 
-TEST_CASE("a pit: from its floor the wall is seen below the rim and the sky above it", "[raycast]") {
+TEST_CASE("a pit: from its floor the wall is seen below the rim and the sky above it",
+          "[raycast]") {
   // Ground at 0, a pit of depth 60 m and radius 200 m with walls 10 m wide.
   auto pit = [](double e, double n) {
     const double r = std::hypot(e, n);
@@ -120,7 +130,8 @@ TEST_CASE("a pit: from its floor the wall is seen below the rim and the sky abov
   const double rim_elevation_deg = std::atan2(55.0, 210.0) / kDeg;  // 14.7 deg
   const RayHit wall = cast_both(t, eye, direction(77, 0));
   REQUIRE(wall.outcome == RayOutcome::terrain);
-  CHECK(wall.t_m == Approx(200.0 + 5.0 / 6.0).margin(0.5));  // -55 m at r = 200.83; bilinear on a 2 m grid
+  CHECK(wall.t_m ==
+        Approx(200.0 + 5.0 / 6.0).margin(0.5));  // -55 m at r = 200.83; bilinear on a 2 m grid
   CHECK(cast_both(t, eye, direction(200, rim_elevation_deg - 1)).outcome == RayOutcome::terrain);
   CHECK(cast_both(t, eye, direction(200, rim_elevation_deg + 1)).outcome == RayOutcome::sky);
 }
@@ -149,7 +160,8 @@ TEST_CASE("a ridge hides the valley behind it", "[raycast]") {
   CHECK(far_hits > 100);
 }
 
-TEST_CASE("earth curvature: over a sea the horizon dips and hits follow the parabola", "[raycast]") {
+TEST_CASE("earth curvature: over a sea the horizon dips and hits follow the parabola",
+          "[raycast]") {
   EarthModel earth;
   earth.radius_m = 6371000.0;
   earth.refraction_k = 0.13;
@@ -175,14 +187,16 @@ TEST_CASE("no-data cells end rays as beyond, and a rising clear ray as sky", "[r
   const SiteTerrain t = terrain_of(std::move(f));
   const RayHit east = cast_both(t, Vec3(0, 0, 100), direction(90, -1));
   CHECK(east.outcome == RayOutcome::beyond);
-  CHECK(east.t_m == Approx(500.0 / std::cos(1 * kDeg)).margin(1.0));  // entering the first cell with a no-data post
+  CHECK(east.t_m == Approx(500.0 / std::cos(1 * kDeg))
+                        .margin(1.0));  // entering the first cell with a no-data post
   CHECK(cast_both(t, Vec3(0, 0, 100), direction(90, 2)).outcome == RayOutcome::sky);
   CHECK(cast_both(t, Vec3(0, 0, 100), direction(270, -5)).outcome == RayOutcome::terrain);
 }
 
 TEST_CASE("hierarchical and dense traversals agree on rough terrain", "[raycast]") {
   auto rough = [](double e, double n) {
-    return 300 * std::sin(e / 700.0) * std::cos(n / 1100.0) + 80 * std::sin(e / 130.0 + n / 170.0) + 150;
+    return 300 * std::sin(e / 700.0) * std::cos(n / 1100.0) + 80 * std::sin(e / 130.0 + n / 170.0) +
+           150;
   };
   const SiteTerrain t = terrain_of(grid_of(8000, 25, rough));
   int hits = 0;

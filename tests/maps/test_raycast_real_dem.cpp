@@ -1,13 +1,13 @@
 // The ray caster on the real SRTM tile N47E009 from a mast on the Pfänder: hierarchical vs the
 // dense reference, reprojection of every ground point, distances against the ECEF chord, and
 // visibility against GDAL's own viewshed.
-#include <GeographicLib/UTMUPS.hpp>
-#include <catch2/catch.hpp>
 #include <cpl_conv.h>
 #include <gdal_alg.h>
 #include <gdal_utils.h>
 #include <gdalwarper.h>
 #include <ogr_spatialref.h>
+#include <GeographicLib/UTMUPS.hpp>
+#include <catch2/catch.hpp>
 
 #include <cmath>
 
@@ -64,9 +64,11 @@ TEST_CASE("N47E009: hierarchical caster agrees with the dense reference", "[real
   std::size_t agree = 0, terrain = 0;
   for (std::size_t i = 0; i < fast.pixel_class.size(); ++i) {
     const bool same_class = fast.pixel_class[i] == slow.pixel_class[i];
-    const bool ground = fast.pixel_class[i] == PixelClass::terrain || fast.pixel_class[i] == PixelClass::water;
+    const bool ground =
+        fast.pixel_class[i] == PixelClass::terrain || fast.pixel_class[i] == PixelClass::water;
     terrain += ground;
-    agree += same_class && (!ground || std::abs(fast.distance_m[i] - slow.distance_m[i]) <= 0.005 * slow.distance_m[i]);
+    agree += same_class && (!ground || std::abs(fast.distance_m[i] - slow.distance_m[i]) <=
+                                           0.005 * slow.distance_m[i]);
   }
   INFO("agreeing pixels: " << agree << " of " << fast.pixel_class.size());
   CHECK(double(agree) >= 0.995 * double(fast.pixel_class.size()));
@@ -140,19 +142,21 @@ TEST_CASE("N47E009: visible ground points are visible in GDAL's viewshed", "[rea
   GDALRasterBandH band = GDALGetRasterBand(warped, 1);
   const auto [cx, cy] = cell_of(kSiteLat, kSiteLon);
   float cell_height = 0;
-  REQUIRE(GDALRasterIO(band, GF_Read, cx, cy, 1, 1, &cell_height, 1, 1, GDT_Float32, 0, 0) == CE_None);
+  REQUIRE(GDALRasterIO(band, GF_Read, cx, cy, 1, 1, &cell_height, 1, 1, GDT_Float32, 0, 0) ==
+          CE_None);
   // -oz is above the DEM cell under the observer: match the camera's absolute height.
   const double observer_height = kGroundM + kMastM - cell_height;
-  GDALDatasetH shed = GDALViewshedGenerate(band, "MEM", "shed", nullptr, ox, oy, observer_height, 0.0, 255, 0, 1,
-                                           2, 1.0 - 0.13, GVM_Edge, 40000, nullptr, nullptr, GVOT_NORMAL, nullptr);
+  GDALDatasetH shed =
+      GDALViewshedGenerate(band, "MEM", "shed", nullptr, ox, oy, observer_height, 0.0, 255, 0, 1, 2,
+                           1.0 - 0.13, GVM_Edge, 40000, nullptr, nullptr, GVOT_NORMAL, nullptr);
   REQUIRE(shed);
   double shed_gt[6], shed_inv[6];
   GDALGetGeoTransform(shed, shed_gt);
   REQUIRE(GDALInvGeoTransform(shed_gt, shed_inv));
   const int w = GDALGetRasterXSize(shed), h = GDALGetRasterYSize(shed);
   std::vector<std::uint8_t> visible(std::size_t(w) * h);
-  REQUIRE(GDALRasterIO(GDALGetRasterBand(shed, 1), GF_Read, 0, 0, w, h, visible.data(), w, h, GDT_Byte, 0, 0) ==
-          CE_None);
+  REQUIRE(GDALRasterIO(GDALGetRasterBand(shed, 1), GF_Read, 0, 0, w, h, visible.data(), w, h,
+                       GDT_Byte, 0, 0) == CE_None);
 
   const PresetMaps& m = hierarchical_maps();
   int sampled = 0, agreed = 0;

@@ -20,8 +20,8 @@ TEST_CASE("the paper's camera gives the fovy, aspect, x0, y0 of Eq. (9)-(12)", "
 TEST_CASE("an off-centre principal point moves the viewport", "[virtual_camera]") {
   Intrinsics k{1200, 676, 1500.0, 1400.0, 610.0, 330.0, {}};
   const VirtualCamera v = virtual_from_pinhole(k);
-  CHECK(v.x0_px == 10.0);   // u0 - width/2
-  CHECK(v.y0_px == 8.0);    // height/2 - v0
+  CHECK(v.x0_px == 10.0);  // u0 - width/2
+  CHECK(v.y0_px == 8.0);   // height/2 - v0
   CHECK(v.aspect == Approx((1200.0 / 676.0) * (1400.0 / 1500.0)));
 }
 
@@ -45,7 +45,7 @@ TEST_CASE("projection through Eq. (5)-(6) equals the pinhole Eq. (3)-(4)", "[vir
   std::uniform_real_distribution<double> xy(-0.3, 0.3), z(10, 40000);
   for (int i = 0; i < 200; ++i) {
     const double zc = z(rng), xc = xy(rng) * zc, yc = xy(rng) * zc;  // pinhole camera frame: y down
-    const auto gl = project_eye_gl(v, Vec3(xc, -yc, -zc));           // OpenGL eye: y up, looking down -z
+    const auto gl = project_eye_gl(v, Vec3(xc, -yc, -zc));  // OpenGL eye: y up, looking down -z
     REQUIRE(gl.has_value());
     CHECK(gl->x() == Approx(k.fx_px * xc / zc + k.cx_px).margin(1e-6));
     CHECK(gl->y() == Approx(k.fy_px * yc / zc + k.cy_px).margin(1e-6));

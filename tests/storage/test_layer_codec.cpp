@@ -20,7 +20,8 @@ std::vector<T> smooth_field(double scale, double offset, bool with_nan) {
   for (int r = 0; r < kH; ++r)
     for (int c = 0; c < kW; ++c) {
       const std::size_t i = std::size_t(r) * kW + c;
-      v[i] = T(offset + scale * (std::sin(c / 17.0) * std::cos(r / 9.0) + 1.01 + 0.01 * noise(rng)));
+      v[i] =
+          T(offset + scale * (std::sin(c / 17.0) * std::cos(r / 9.0) + 1.01 + 0.01 * noise(rng)));
       if (with_nan && r < 20 && c > r) v[i] = std::numeric_limits<T>::quiet_NaN();
     }
   return v;
@@ -34,7 +35,8 @@ const std::vector<T>& values_of(const Layer& l) {
 
 TEST_CASE("8-bit classes round-trip exactly", "[codec]") {
   std::vector<std::uint8_t> classes(std::size_t(kW) * kH);
-  for (std::size_t i = 0; i < classes.size(); ++i) classes[i] = std::uint8_t((i / 37) % 4);
+  for (std::size_t i = 0; i < classes.size(); ++i)
+    classes[i] = std::uint8_t((i / 37) % 4);
   const Layer in{"class", kW, kH, classes, Encoding::exact()};
   const Layer out = decode_layer("class", encode_layer(in));
   CHECK(values_of<std::uint8_t>(out) == classes);
@@ -44,7 +46,8 @@ TEST_CASE("8-bit classes round-trip exactly", "[codec]") {
 
 TEST_CASE("linear quantisation stays within half a step; NaN survives", "[codec]") {
   const auto elevation = smooth_field<float>(1500.0, 300.0, true);
-  const Layer out = decode_layer("e", encode_layer({"e", kW, kH, elevation, Encoding::linear_step(0.01)}));
+  const Layer out =
+      decode_layer("e", encode_layer({"e", kW, kH, elevation, Encoding::linear_step(0.01)}));
   const auto& back = values_of<float>(out);
   int nan = 0;
   for (std::size_t i = 0; i < elevation.size(); ++i) {
@@ -52,7 +55,8 @@ TEST_CASE("linear quantisation stays within half a step; NaN survives", "[codec]
       REQUIRE(std::isnan(back[i]));
       ++nan;
     } else {
-      REQUIRE(std::abs(double(back[i]) - double(elevation[i])) <= 0.005 + 1e-4);  // + float rounding
+      REQUIRE(std::abs(double(back[i]) - double(elevation[i])) <=
+              0.005 + 1e-4);  // + float rounding
     }
   }
   CHECK(nan > 100);
@@ -61,7 +65,8 @@ TEST_CASE("linear quantisation stays within half a step; NaN survives", "[codec]
 TEST_CASE("log quantisation stays within half a relative step", "[codec]") {
   const auto distance = smooth_field<float>(20000.0, 50.0, true);
   const double step = 2e-5;
-  const Layer out = decode_layer("d", encode_layer({"d", kW, kH, distance, Encoding::log_step(step)}));
+  const Layer out =
+      decode_layer("d", encode_layer({"d", kW, kH, distance, Encoding::log_step(step)}));
   const auto& back = values_of<float>(out);
   for (std::size_t i = 0; i < distance.size(); ++i) {
     if (std::isnan(distance[i])) continue;
@@ -71,7 +76,8 @@ TEST_CASE("log quantisation stays within half a relative step", "[codec]") {
 
 TEST_CASE("double layers keep 1e-7 degree steps", "[codec]") {
   const auto lat = smooth_field<double>(0.3, 47.2, true);
-  const Layer out = decode_layer("lat", encode_layer({"lat", kW, kH, lat, Encoding::linear_step(1e-7)}));
+  const Layer out =
+      decode_layer("lat", encode_layer({"lat", kW, kH, lat, Encoding::linear_step(1e-7)}));
   const auto& back = values_of<double>(out);
   for (std::size_t i = 0; i < lat.size(); ++i)
     if (!std::isnan(lat[i])) REQUIRE(std::abs(back[i] - lat[i]) <= 0.5e-7 + 1e-12);
@@ -89,7 +95,8 @@ TEST_CASE("values an encoding cannot hold are refused", "[codec]") {
   CHECK_THROWS_AS(encode_layer({"d", kW, kH, v, Encoding::log_step(1e-4)}), StorageError);
   v[5] = 1e30f;
   CHECK_THROWS_AS(encode_layer({"d", kW, kH, v, Encoding::linear_step(0.01)}), StorageError);
-  CHECK_THROWS_AS(encode_layer({"d", kW + 1, kH, std::vector<float>(10), Encoding::linear_step(1)}), StorageError);
+  CHECK_THROWS_AS(encode_layer({"d", kW + 1, kH, std::vector<float>(10), Encoding::linear_step(1)}),
+                  StorageError);
 }
 
 TEST_CASE("corrupt blobs are rejected whole", "[codec]") {

@@ -30,13 +30,15 @@ vigil::maps::PresetMaps sample_maps(int w, int h, float distance_scale) {
     for (int u = 0; u < w; ++u) {
       const std::size_t i = m.index(u, v);
       const bool sky = v < h / 3;
-      m.pixel_class[i] = sky ? PixelClass::sky : (u < w / 4 ? PixelClass::water : PixelClass::terrain);
+      m.pixel_class[i] =
+          sky ? PixelClass::sky : (u < w / 4 ? PixelClass::water : PixelClass::terrain);
       const double nan = std::nan("");
       m.lat_deg[i] = sky ? nan : 47.5 - 0.0001 * v;
       m.lon_deg[i] = sky ? nan : 9.7 + 0.0001 * u;
       m.elevation_m[i] = sky ? float(nan) : float(400 + 0.37 * u);
       m.distance_m[i] = sky ? float(nan) : float(distance_scale * (1 + 1000.0 / (v + 1)));
-      m.coverage_m2[i] = sky ? float(nan) : float(m.distance_m[i] * m.distance_m[i] / (1423.0 * 1423.0));
+      m.coverage_m2[i] =
+          sky ? float(nan) : float(m.distance_m[i] * m.distance_m[i] / (1423.0 * 1423.0));
     }
   return m;
 }
@@ -59,7 +61,8 @@ TEST_CASE("a preset's layers round-trip through a SQLite file", "[map_store]") {
   const auto maps = sample_maps(64, 48, 1.0f);
   {
     auto store = MapStore::open(dir.file("maps.db"));
-    CHECK(store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(maps), options()) == 1);
+    CHECK(store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(maps),
+                                options()) == 1);
   }
   auto store = MapStore::open_read_only(dir.file("maps.db"));
   CHECK(store.schema_version() == kSchemaVersion);
@@ -93,8 +96,8 @@ TEST_CASE("new versions replace old ones; old ones are pruned", "[map_store]") {
   WriteOptions o = options();
   o.keep_versions = 2;
   for (int k = 1; k <= 4; ++k)
-    CHECK(store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(sample_maps(64, 48, float(k))),
-                                o) == k);
+    CHECK(store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind,
+                                geometry_layers(sample_maps(64, 48, float(k))), o) == k);
   const auto back = preset_maps_from_layers(store.read_layers("cam0", "p01", kGeometryKind));
   CHECK(back.distance_m[store.latest_set("cam0", "p01", kGeometryKind)->width_px * 40] ==
         Approx(sample_maps(64, 48, 4.0f).distance_m[64 * 40]).epsilon(1e-4));
@@ -106,14 +109,18 @@ TEST_CASE("new versions replace old ones; old ones are pruned", "[map_store]") {
 TEST_CASE("a tampered layer is rejected whole with its name", "[map_store]") {
   vigil::test::TempDir dir;
   auto store = MapStore::open(dir.file("maps.db"));
-  store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(sample_maps(64, 48, 1)), options());
-  store.database().exec("UPDATE layers SET data = CAST(zeroblob(100) AS BLOB) WHERE name = 'distance'");
+  store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind,
+                        geometry_layers(sample_maps(64, 48, 1)), options());
+  store.database().exec(
+      "UPDATE layers SET data = CAST(zeroblob(100) AS BLOB) WHERE name = 'distance'");
   CHECK_THROWS_WITH(store.read_layers("cam0", "p01", kGeometryKind),
                     Catch::Contains("'distance'") && Catch::Contains("corrupt"));
-  CHECK_THROWS_WITH(store.read_layers("cam0", "p02", kGeometryKind), Catch::Contains("no geometry layers"));
+  CHECK_THROWS_WITH(store.read_layers("cam0", "p02", kGeometryKind),
+                    Catch::Contains("no geometry layers"));
 }
 
-TEST_CASE("a writer killed in the middle of a set leaves the previous version readable", "[map_store]") {
+TEST_CASE("a writer killed in the middle of a set leaves the previous version readable",
+          "[map_store]") {
   vigil::test::TempDir dir;
   const std::string path = dir.file("maps.db");
   const auto v1 = sample_maps(64, 48, 1.0f);
@@ -130,7 +137,8 @@ TEST_CASE("a writer killed in the middle of a set leaves the previous version re
     o.after_layer_written = [&](const std::string&) {
       if (++written == 3) raise(SIGKILL);  // mid-transaction, no cleanup of any kind
     };
-    store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(sample_maps(64, 48, 9.0f)), o);
+    store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind,
+                          geometry_layers(sample_maps(64, 48, 9.0f)), o);
     _exit(0);  // not reached
   }
   int status = 0;
@@ -146,7 +154,8 @@ TEST_CASE("a writer killed in the middle of a set leaves the previous version re
   CHECK(back.pixel_class == v1.pixel_class);
   CHECK(back.distance_m[64 * 40] == Approx(v1.distance_m[64 * 40]).epsilon(1e-4));
   // And the store still takes new versions.
-  CHECK(store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(v1), options()) == 2);
+  CHECK(store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind, geometry_layers(v1),
+                              options()) == 2);
 }
 
 TEST_CASE("a store from a newer schema is refused", "[map_store]") {
@@ -159,5 +168,6 @@ TEST_CASE("a store from a newer schema is refused", "[map_store]") {
 TEST_CASE("a file that is not a map store is refused", "[map_store]") {
   vigil::test::TempDir dir;
   { Database(dir.file("other.db"), Database::Mode::read_write_create).exec("CREATE TABLE t (x)"); }
-  CHECK_THROWS_WITH(MapStore::open_read_only(dir.file("other.db")), Catch::Contains("not a Vigil map store"));
+  CHECK_THROWS_WITH(MapStore::open_read_only(dir.file("other.db")),
+                    Catch::Contains("not a Vigil map store"));
 }

@@ -9,8 +9,8 @@
 
 namespace vigil::test {
 
-void write_test_raster(const std::string& path, int epsg, double x0, double y0, double step, int cols, int rows,
-                       const std::function<double(double, double)>& f) {
+void write_test_raster(const std::string& path, int epsg, double x0, double y0, double step,
+                       int cols, int rows, const std::function<double(double, double)>& f) {
   GDALAllRegister();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
   GDALDataset* d = driver->Create(path.c_str(), cols, rows, 1, GDT_Float32, nullptr);
@@ -27,8 +27,8 @@ void write_test_raster(const std::string& path, int epsg, double x0, double y0, 
       values[std::size_t(r) * cols + c] = std::isnan(v) ? -9999.0f : float(v);
     }
   d->GetRasterBand(1)->SetNoDataValue(-9999.0);
-  if (d->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, cols, rows, values.data(), cols, rows, GDT_Float32, 0, 0) !=
-      CE_None)
+  if (d->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, cols, rows, values.data(), cols, rows,
+                                    GDT_Float32, 0, 0) != CE_None)
     throw std::runtime_error("cannot write " + path);
   GDALClose(d);
 }

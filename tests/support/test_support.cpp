@@ -32,7 +32,8 @@ CommandResult run_command(const std::string& command) {
   if (!pipe) return r;
   std::array<char, 4096> buffer;
   std::size_t got;
-  while ((got = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), got);
+  while ((got = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    r.output.append(buffer.data(), got);
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;

@@ -21,7 +21,8 @@ std::vector<RasterSampler> open_all(const std::vector<std::string>& paths) {
   if (paths.empty()) throw InputError("no DEM given");
   std::vector<RasterSampler> rasters;
   rasters.reserve(paths.size());
-  for (const auto& p : paths) rasters.emplace_back(p);
+  for (const auto& p : paths)
+    rasters.emplace_back(p);
   return rasters;
 }
 
@@ -41,7 +42,8 @@ void load_covered_window(RasterSampler& r, const GridLattice& pixels, const Grid
   const int step = std::max(1, grid.cols / 64);
   for (int row = 0; row < grid.rows; row += step) {
     for (int col = 0; col < grid.cols; col += step) {
-      for (const auto& [c, rr] : {std::pair{col, row}, std::pair{grid.cols - 1, row}, std::pair{col, grid.rows - 1}}) {
+      for (const auto& [c, rr] :
+           {std::pair{col, row}, std::pair{grid.cols - 1, row}, std::pair{col, grid.rows - 1}}) {
         const auto p = pixels.at(grid.east_of(c), grid.north_of(rr));
         if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
         x0 = std::min(x0, p.x());
@@ -77,8 +79,8 @@ std::optional<double> sample_first(std::vector<RasterSampler>& rasters, double l
   for (auto& r : rasters) {
     const auto p = r.pixel_of(lat, lon);
     if (!std::isfinite(p.x())) continue;
-    r.load_window(int(std::floor(p.x())) - 1, int(std::floor(p.y())) - 1, int(std::floor(p.x())) + 2,
-                  int(std::floor(p.y())) + 2);
+    r.load_window(int(std::floor(p.x())) - 1, int(std::floor(p.y())) - 1,
+                  int(std::floor(p.x())) + 2, int(std::floor(p.y())) + 2);
     const double h = r.bilinear(p.x(), p.y());
     if (std::isfinite(h)) return h;
   }
@@ -99,7 +101,8 @@ SiteTerrain load_site_terrain(const std::vector<std::string>& dem_paths, double 
   if (!sample_first(rasters, site_lat_deg, site_lon_deg)) {
     std::ostringstream s;
     s << "site (lat " << site_lat_deg << ", lon " << site_lon_deg << ") lies outside every DEM:";
-    for (const auto& r : rasters) s << " " << describe_bounds(r) << ";";
+    for (const auto& r : rasters)
+      s << " " << describe_bounds(r) << ";";
     throw InputError(s.str());
   }
   const LocalFrame frame(site_lat_deg, site_lon_deg);
@@ -138,10 +141,12 @@ SiteTerrain load_site_terrain(const std::vector<std::string>& dem_paths, double 
   }
 
   std::ostringstream source;
-  for (std::size_t k = 0; k < dem_paths.size(); ++k) source << (k ? ";" : "") << dem_paths[k];
+  for (std::size_t k = 0; k < dem_paths.size(); ++k)
+    source << (k ? ";" : "") << dem_paths[k];
   EarthModel earth = options.earth;
   earth.radius_m = gaussian_radius_m(site_lat_deg);
-  SiteTerrain terrain = make_site_terrain(site_lat_deg, site_lon_deg, std::move(heights), earth, source.str());
+  SiteTerrain terrain =
+      make_site_terrain(site_lat_deg, site_lon_deg, std::move(heights), earth, source.str());
 
   if (options.water_raster) {
     RasterSampler water(*options.water_raster);

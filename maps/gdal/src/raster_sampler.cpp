@@ -33,7 +33,8 @@ RasterSampler::RasterSampler(const std::string& path) : path_(path) {
   if (dataset_->GetGeoTransform(geo_) != CE_None || !GDALInvGeoTransform(geo_, inverse_geo_))
     throw InputError(path + ": raster has no usable geotransform (not georeferenced)");
   const OGRSpatialReference* srs = dataset_->GetSpatialRef();
-  if (!srs || srs->IsEmpty()) throw InputError(path + ": raster has no coordinate reference system");
+  if (!srs || srs->IsEmpty())
+    throw InputError(path + ": raster has no coordinate reference system");
   OGRSpatialReference raster_srs(*srs), wgs84;
   wgs84.SetWellKnownGeogCS("WGS84");
   raster_srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -41,7 +42,8 @@ RasterSampler::RasterSampler(const std::string& path) : path_(path) {
   to_raster_.reset(OGRCreateCoordinateTransformation(&wgs84, &raster_srs));
   to_wgs84_.reset(OGRCreateCoordinateTransformation(&raster_srs, &wgs84));
   if (!to_raster_ || !to_wgs84_)
-    throw InputError(path + ": no transformation from WGS84 to the raster's CRS: " + last_gdal_error());
+    throw InputError(path +
+                     ": no transformation from WGS84 to the raster's CRS: " + last_gdal_error());
   int has = 0;
   nodata_ = band_->GetNoDataValue(&has);
   has_nodata_ = has != 0;
@@ -77,8 +79,8 @@ void RasterSampler::load_window(int x0, int y0, int x1, int y1) {
   window_.assign(std::size_t(win_w_) * win_h_, 0.0f);
   if (window_.empty()) return;
   CPLErrorReset();
-  if (band_->RasterIO(GF_Read, x0, y0, win_w_, win_h_, window_.data(), win_w_, win_h_, GDT_Float32, 0,
-                      0) != CE_None)
+  if (band_->RasterIO(GF_Read, x0, y0, win_w_, win_h_, window_.data(), win_w_, win_h_, GDT_Float32,
+                      0, 0) != CE_None)
     throw InputError(path_ + ": cannot read pixels: " + last_gdal_error());
   for (float& v : window_)
     if ((has_nodata_ && double(v) == double(float(nodata_))) || !std::isfinite(v)) v = float(kNaN);

@@ -9,7 +9,8 @@
 
 namespace vigil::maps {
 
-SyntheticDatasetFiles write_synthetic_terrain(const SyntheticTerrain& t, const std::string& dem_path) {
+SyntheticDatasetFiles write_synthetic_terrain(const SyntheticTerrain& t,
+                                              const std::string& dem_path) {
   const auto& s = t.spec;
   const double half_w = (s.cols - 1) * s.spacing_m / 2, half_h = (s.rows - 1) * s.spacing_m / 2;
   // GDAL geotransforms address pixel corners; post (0, 0) is the centre of the top-left pixel.
@@ -29,10 +30,12 @@ SyntheticDatasetFiles write_synthetic_terrain(const SyntheticTerrain& t, const s
   wgs84.SetWellKnownGeogCS("WGS84");
   utm.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  std::unique_ptr<OGRCoordinateTransformation> to_geo(OGRCreateCoordinateTransformation(&utm, &wgs84));
+  std::unique_ptr<OGRCoordinateTransformation> to_geo(
+      OGRCreateCoordinateTransformation(&utm, &wgs84));
   double x = kSyntheticCentreEasting + t.layout.mast_hill_east_m;
   double y = kSyntheticCentreNorthing + t.layout.mast_hill_north_m;
-  if (!to_geo || !to_geo->Transform(1, &x, &y)) throw InputError(dem_path + ": cannot place the mast (PROJ)");
+  if (!to_geo || !to_geo->Transform(1, &x, &y))
+    throw InputError(dem_path + ": cannot place the mast (PROJ)");
   files.mast_lon_deg = x;
   files.mast_lat_deg = y;
   return files;

@@ -40,7 +40,7 @@ struct SiteConfig {
   double mast_height_m = 0.0;
   double refraction_k = 0.13;
   double max_range_m = 40000.0;
-  double grid_spacing_m = 0.0;  // 0 = from the DEM's resolution
+  double grid_spacing_m = 0.0;              // 0 = from the DEM's resolution
   std::optional<std::string> water_raster;  // relative paths are relative to the site file
   std::vector<CameraConfig> cameras;
 };

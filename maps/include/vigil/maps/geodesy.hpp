@@ -3,9 +3,9 @@
 // Geometry is metric: every map is computed in a camera-centred local frame, never in
 // Web-Mercator units (see docs/GEOMETRY.md).
 
+#include <Eigen/Core>
 #include <GeographicLib/AzimuthalEquidistant.hpp>
 #include <GeographicLib/Geocentric.hpp>
-#include <Eigen/Core>
 
 namespace vigil::maps {
 

@@ -37,7 +37,8 @@ struct PresetMaps {
 };
 
 // The camera's position and orientation are in the terrain's local frame.
-PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain, const CastOptions& options);
+PresetMaps build_preset_maps(const Camera& camera, const SiteTerrain& terrain,
+                             const CastOptions& options);
 
 // Pixel coverage by the paper's Fig. 4 method: two points +-d at the ground point's height on
 // a line parallel to the image plane are projected, giving metres per pixel horizontally;

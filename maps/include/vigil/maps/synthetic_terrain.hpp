@@ -31,7 +31,7 @@ struct SyntheticLayout {
 struct SyntheticTerrain {
   SyntheticTerrainSpec spec;
   SyntheticLayout layout;
-  std::vector<float> heights_m;    // raster order: row 0 is the northernmost
+  std::vector<float> heights_m;     // raster order: row 0 is the northernmost
   std::vector<std::uint8_t> water;  // 1 where the lake is
 };
 

@@ -49,7 +49,7 @@ class TerrainModel {
   HeightField raw_;
   HeightField apparent_;
   EarthModel earth_;
-  std::vector<Level> levels_;  // levels_[0]: one node per DEM cell
+  std::vector<Level> levels_;        // levels_[0]: one node per DEM cell
   std::vector<float> max_beyond_m_;  // per ring of one grid spacing, suffix maxima
   double apparent_max_m_ = 0.0;
   double apparent_min_m_ = 0.0;

@@ -27,7 +27,8 @@ struct Encoding {
   std::string describe() const;
 };
 
-using LayerValues = std::variant<std::vector<std::uint8_t>, std::vector<float>, std::vector<double>>;
+using LayerValues =
+    std::variant<std::vector<std::uint8_t>, std::vector<float>, std::vector<double>>;
 
 struct Layer {
   std::string name;

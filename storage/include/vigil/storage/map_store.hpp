@@ -50,9 +50,9 @@ struct LayerSetInfo {
 };
 
 struct WriteOptions {
-  std::string created_at_utc;   // ISO 8601; the caller owns the clock
+  std::string created_at_utc;  // ISO 8601; the caller owns the clock
   std::string dem_source;
-  int keep_versions = 3;        // older sets of the same kind are pruned in the same transaction
+  int keep_versions = 3;  // older sets of the same kind are pruned in the same transaction
   int zstd_level = 9;
   // Test hook: called after each layer row is written, inside the open transaction.
   std::function<void(const std::string& layer_name)> after_layer_written;
@@ -67,9 +67,9 @@ class MapStore {
   int schema_version();
 
   // Upserts the site, camera and preset and adds a new layer set of `kind`; returns its version.
-  std::int64_t write_layer_set(const SiteRecord& site, const CameraRecord& camera, const PresetRecord& preset,
-                               const std::string& kind, const std::vector<Layer>& layers,
-                               const WriteOptions& options);
+  std::int64_t write_layer_set(const SiteRecord& site, const CameraRecord& camera,
+                               const PresetRecord& preset, const std::string& kind,
+                               const std::vector<Layer>& layers, const WriteOptions& options);
 
   std::optional<PresetRecord> preset(const std::string& camera_id, const std::string& preset_id);
   std::optional<CameraRecord> camera(const std::string& camera_id);
@@ -80,7 +80,8 @@ class MapStore {
   // Layers of the latest set (all, or those named), checksums verified. Throws StorageError
   // naming the layer when one is corrupt: nothing partial is returned.
   std::vector<Layer> read_layers(const std::string& camera_id, const std::string& preset_id,
-                                 const std::string& kind, const std::vector<std::string>& names = {});
+                                 const std::string& kind,
+                                 const std::vector<std::string>& names = {});
   // Checksums of the stored blobs of the latest set, by layer name.
   std::vector<std::pair<std::string, std::string>> layer_checksums(const std::string& camera_id,
                                                                    const std::string& preset_id,

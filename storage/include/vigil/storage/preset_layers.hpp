@@ -12,10 +12,10 @@ namespace vigil::storage {
 inline constexpr const char* kGeometryKind = "geometry";
 
 // Quantisation of each geometry layer and its worst-case error (docs/STORAGE.md):
-inline constexpr double kLatLonStepDeg = 1e-7;        // <= 0.5e-7 deg, 6 mm on the ground
-inline constexpr double kElevationStepM = 0.01;       // <= 5 mm
-inline constexpr double kDistanceLogStep = 2e-5;      // <= 0.001 % of the distance
-inline constexpr double kCoverageLogStep = 2e-5;      // <= 0.001 % of the coverage
+inline constexpr double kLatLonStepDeg = 1e-7;    // <= 0.5e-7 deg, 6 mm on the ground
+inline constexpr double kElevationStepM = 0.01;   // <= 5 mm
+inline constexpr double kDistanceLogStep = 2e-5;  // <= 0.001 % of the distance
+inline constexpr double kCoverageLogStep = 2e-5;  // <= 0.001 % of the coverage
 
 std::vector<Layer> geometry_layers(const maps::PresetMaps& maps);
 // Throws StorageError when a layer is missing, of the wrong type or of the wrong size.

@@ -19,8 +19,8 @@ class InputError : public std::runtime_error {
 
 struct TerrainLoadOptions {
   double max_range_m = 40000.0;
-  EarthModel earth;               // radius is replaced by the Gaussian radius at the site
-  double grid_spacing_m = 0.0;    // 0: the finest DEM's native post spacing, within limits
+  EarthModel earth;             // radius is replaced by the Gaussian radius at the site
+  double grid_spacing_m = 0.0;  // 0: the finest DEM's native post spacing, within limits
   std::optional<std::string> water_raster;  // non-zero cells are water
 };
 

@@ -20,6 +20,7 @@ struct SyntheticDatasetFiles {
 };
 
 // Writes DEM.tif and DEM.water.tif beside it. Throws InputError naming the file on failure.
-SyntheticDatasetFiles write_synthetic_terrain(const SyntheticTerrain& terrain, const std::string& dem_path);
+SyntheticDatasetFiles write_synthetic_terrain(const SyntheticTerrain& terrain,
+                                              const std::string& dem_path);
 
 }  // namespace vigil::maps

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Quick start, command 1: the main job on the built-in default.
+# Installs what is missing, builds, generates the synthetic demo terrain, builds the maps of the
+# demo site's presets, prints the summary and writes preview images to out/demo/.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+"$root/scripts/install-deps.sh"
+"$root/scripts/build.sh"
+vigil="${VIGIL_BUILD_DIR:-$root/build}/host/vigil"
+out="$root/out/demo"
+mkdir -p "$out"
+rm -f "$out/maps.db" "$out/maps.db-wal" "$out/maps.db-shm"
+
+"$vigil" terrain generate --out "$out/terrain.tif" --seed 1
+"$vigil" maps build --site "$out/terrain.site.toml" --dem "$out/terrain.tif" --out "$out/maps.db"
+for preset in p01 p02 p03; do
+  for layer in distance coverage class; do
+    "$vigil" maps export --db "$out/maps.db" --camera cam0 --preset "$preset" --layer "$layer" \
+      --out "$out/$preset-$layer.png" >/dev/null
+  done
+done
+echo "one pixel of cam0/p02:"
+"$vigil" maps query --db "$out/maps.db" --camera cam0 --preset p02 --pixel 600,500
+echo "previews: $out/p0{1,2,3}-{distance,coverage,class}.png"
