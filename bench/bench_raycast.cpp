@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
                                .string();
     std::filesystem::remove(db);
     std::size_t stored = 0;
-    double decode_ms = 0;
+    double decode_ms = 0, cold_decode_ms = 0;
     {
       auto store = storage::MapStore::open(db);
       storage::WriteOptions write;
@@ -100,17 +100,24 @@ int main(int argc, char** argv) {
                             {"cam", "p01", 250, -2, 0, r.f, r.f, "bench"}, storage::kGeometryKind,
                             storage::geometry_layers(fast), write);
       stored = store.latest_set("cam", "p01", storage::kGeometryKind)->stored_bytes;
+      // Cold: fresh buffers, page faults included. Warm: a map cache decoding into the buffers
+      // it holds (read, checksum, decompress, dequantise), as a mast switching presets does.
+      cold_decode_ms = 1000 * best_of(1, [&] {
+                         const auto m = storage::preset_maps_from_layers(
+                             store.read_layers("cam", "p01", storage::kGeometryKind));
+                         if (m.width_px != r.w) std::abort();
+                       });
+      std::vector<storage::Layer> cache;
       decode_ms = 1000 * best_of(5, [&] {
-                    const auto m = storage::preset_maps_from_layers(
-                        store.read_layers("cam", "p01", storage::kGeometryKind));
-                    if (m.width_px != r.w) std::abort();
+                    store.read_layers_into("cam", "p01", storage::kGeometryKind, {}, cache);
+                    if (cache.size() != 6) std::abort();
                   });
     }
     for (const char* suffix : {"", "-wal", "-shm"})
       std::filesystem::remove(db + suffix);
     const auto s = maps::summarize(fast);
-    std::printf("| %dx%d | %.3f | %.2f | %.1fx | %.2f | %.1f | %.1f |\n", r.w, r.h, fast_s, dense_s,
-                dense_s / fast_s, double(stored) / 1e6, decode_ms,
+    std::printf("| %dx%d | %.3f | %.2f | %.1fx | %.2f | %.1f | %.1f | %.1f |\n", r.w, r.h, fast_s,
+                dense_s, dense_s / fast_s, double(stored) / 1e6, decode_ms, cold_decode_ms,
                 100.0 * double(s.terrain + s.water) / double(s.pixels));
   }
   std::printf("\npeak RSS: %.0f MB\n", peak_rss_mb());

@@ -15,7 +15,7 @@ namespace {
 constexpr std::uint32_t kMagic = 0x314C4756;  // "VGL1" little-endian
 enum class ValueType : std::uint8_t { u8 = 0, f32 = 1, f64 = 2 };
 
-// Fixed little-endian header in front of the zstd frame.
+// Fixed little-endian header in front of the zstd frame (aarch64 and x86-64 are little-endian).
 struct Header {
   std::uint32_t magic;
   std::uint8_t value_type;
@@ -24,9 +24,10 @@ struct Header {
   std::uint8_t has_mask;  // validity bitmap present
   std::int32_t width, height;
   double step;
-  std::uint64_t raw_size;  // bytes of the decompressed payload
+  std::uint64_t raw_size;           // bytes of the decompressed payload
+  std::int32_t code_min, code_max;  // range of the valid pixels' codes (sizes the log table)
 };
-static_assert(sizeof(Header) == 32);
+static_assert(sizeof(Header) == 40);
 
 std::uint32_t zigzag(std::int64_t v) {
   return std::uint32_t((v << 1) ^ (v >> 63));
@@ -35,21 +36,20 @@ std::int64_t unzigzag(std::uint32_t v) {
   return std::int64_t(v >> 1) ^ -std::int64_t(v & 1);
 }
 
-// Residual predictor shared by encoder and decoder: the left neighbour, or for the first pixel
-// of a row the first pixel of the row above.
-class Predictor {
- public:
-  explicit Predictor(int width) : width_(std::size_t(width)) {}
-  std::int64_t predict(std::size_t i) const { return i % width_ == 0 ? row_first_ : previous_; }
-  void record(std::size_t i, std::int64_t code) {
-    previous_ = code;
-    if (i % width_ == 0) row_first_ = code;
+// The residual predictor shared by encoder and decoder: the left neighbour, or for the first
+// pixel of a row the first pixel of the row above. Loops run row by row: no division per pixel.
+template <typename Visit>
+void for_each_predicted(int width, int height, Visit&& visit) {
+  std::int64_t row_first = 0;
+  std::size_t i = 0;
+  for (int r = 0; r < height; ++r) {
+    std::int64_t previous = row_first;
+    for (int c = 0; c < width; ++c, ++i) {
+      previous = visit(i, previous);  // returns the pixel's code
+      if (c == 0) row_first = previous;
+    }
   }
-
- private:
-  std::size_t width_;
-  std::int64_t previous_ = 0, row_first_ = 0;
-};
+}
 
 template <typename T>
 std::int64_t quantize(T v, const Encoding& e) {
@@ -80,20 +80,23 @@ std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Laye
   bool any_invalid = false;
   std::vector<std::uint32_t> residuals(n);
   std::uint32_t largest = 0;
-  Predictor predictor(layer.width_px);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t prediction = predictor.predict(i);
+  std::int64_t code_min = 0, code_max = 0;
+  bool any_valid = false;
+  for_each_predicted(layer.width_px, layer.height_px, [&](std::size_t i, std::int64_t prediction) {
     std::int64_t code = prediction;  // an invalid pixel repeats the prediction: residual 0
     if (std::isfinite(double(values[i]))) {
       mask[i / 8] |= std::uint8_t(1u << (i % 8));
       code = quantize(values[i], layer.encoding);
+      code_min = any_valid ? std::min(code_min, code) : code;
+      code_max = any_valid ? std::max(code_max, code) : code;
+      any_valid = true;
     } else {
       any_invalid = true;
     }
     residuals[i] = zigzag(code - prediction);
     largest = std::max(largest, residuals[i]);
-    predictor.record(i, code);
-  }
+    return code;
+  });
   const int planes = largest < (1u << 8)    ? 1
                      : largest < (1u << 16) ? 2
                      : largest < (1u << 24) ? 3
@@ -114,7 +117,9 @@ std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Laye
            layer.width_px,
            layer.height_px,
            layer.encoding.step,
-           payload.size()};
+           payload.size(),
+           std::int32_t(code_min),
+           std::int32_t(code_max)};
   const std::size_t bound = ZSTD_compressBound(payload.size());
   if (ZSTD_isError(bound) || bound > (std::size_t(1) << 40))
     throw StorageError("layer too large to compress");
@@ -134,10 +139,16 @@ template <typename T>
 class Dequantizer {
  public:
   Dequantizer(const Header& h, std::int64_t lo, std::int64_t hi) : h_(h), lo_(lo) {
-    if (h.quantization == std::uint8_t(Quantization::log) && hi - lo < (1 << 22)) {
+    if (h.quantization == std::uint8_t(Quantization::log) && hi >= lo && hi - lo < (1 << 22)) {
+      // exp(c step) by repeated multiplication, re-anchored on an exact exp() every 1024 codes:
+      // the drift stays below 1e-12, far under float precision.
       table_.resize(std::size_t(hi - lo + 1));
-      for (std::int64_t c = lo; c <= hi; ++c)
-        table_[std::size_t(c - lo)] = compute(c);
+      const double ratio = std::exp(h.step);
+      double value = 0.0;
+      for (std::int64_t c = lo; c <= hi; ++c) {
+        value = ((c - lo) % 1024 == 0) ? std::exp(double(c) * h.step) : value * ratio;
+        table_[std::size_t(c - lo)] = T(value);
+      }
     }
   }
   T operator()(std::int64_t code) const {
@@ -161,38 +172,63 @@ class Dequantizer {
   std::vector<T> table_;
 };
 
-template <typename T>
-std::vector<T> decode_values(const std::string& name, const Header& h,
-                             const std::vector<std::uint8_t>& payload) {
+// Decodes straight into `values`, reusing its capacity, in one pass with no per-pixel
+// temporaries (their page faults would cost more than the decoding). Every code must lie in the
+// header's range, or the blob is corrupt.
+template <typename T, int kPlanes>
+void decode_values(const std::string& name, const Header& h,
+                   const std::vector<std::uint8_t>& payload, std::vector<T>& values) {
   const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
   const std::size_t mask_bytes = h.has_mask ? (n + 7) / 8 : 0;
-  if (payload.size() != mask_bytes + n * h.planes)
+  if (payload.size() != mask_bytes + n * kPlanes)
     corrupt(name, "payload size does not match its header");
   const std::uint8_t* mask = payload.data();
   const std::uint8_t* planes = payload.data() + mask_bytes;
-  std::vector<std::int64_t> codes(n);
-  std::int64_t lo = 0, hi = 0;
-  Predictor predictor(h.width);
-  for (std::size_t i = 0; i < n; ++i) {
+  auto residual = [planes, n](std::size_t i) {
     std::uint32_t r = planes[i];
-    for (int p = 1; p < h.planes; ++p)
+    for (int p = 1; p < kPlanes; ++p)
       r |= std::uint32_t(planes[std::size_t(p) * n + i]) << (8 * p);
-    const std::int64_t code = predictor.predict(i) + unzigzag(r);
-    predictor.record(i, code);
-    codes[i] = code;
-    if (i == 0 || code < lo) lo = code;
-    if (i == 0 || code > hi) hi = code;
-  }
-  std::vector<T> values(n);
+    return unzigzag(r);
+  };
+  const std::int64_t lo = h.code_min, hi = h.code_max;
+  bool out_of_range = false;
+  values.resize(n);
   const Dequantizer<T> dequantize(h, lo, hi);
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool valid = !h.has_mask || (mask[i / 8] >> (i % 8)) & 1u;
-    if constexpr (std::is_floating_point_v<T>)
-      values[i] = valid ? dequantize(codes[i]) : std::numeric_limits<T>::quiet_NaN();
-    else
-      values[i] = dequantize(codes[i]);
+  for_each_predicted(h.width, h.height, [&](std::size_t i, std::int64_t prediction) {
+    const std::int64_t code = prediction + residual(i);
+    if constexpr (std::is_floating_point_v<T>) {
+      const bool valid = !h.has_mask || (mask[i / 8] >> (i % 8)) & 1u;
+      out_of_range |= valid && (code < lo || code > hi);
+      values[i] = valid && !out_of_range ? dequantize(code) : std::numeric_limits<T>::quiet_NaN();
+    } else {
+      out_of_range |= code < lo || code > hi;
+      values[i] = out_of_range ? T(0) : dequantize(code);
+    }
+    return code;
+  });
+  if (out_of_range) corrupt(name, "a residual leaves the encoding's range");
+}
+
+template <typename T>
+void decode_values(const std::string& name, const Header& h,
+                   const std::vector<std::uint8_t>& payload, std::vector<T>& values) {
+  switch (h.planes) {
+    case 1:
+      return decode_values<T, 1>(name, h, payload, values);
+    case 2:
+      return decode_values<T, 2>(name, h, payload, values);
+    case 3:
+      return decode_values<T, 3>(name, h, payload, values);
+    default:
+      return decode_values<T, 4>(name, h, payload, values);
   }
-  return values;
+}
+
+template <typename T>
+void decode_into(const std::string& name, const Header& h, const std::vector<std::uint8_t>& payload,
+                 LayerValues& values) {
+  if (!std::holds_alternative<std::vector<T>>(values)) values = std::vector<T>();
+  decode_values(name, h, payload, std::get<std::vector<T>>(values));
 }
 
 }  // namespace
@@ -233,6 +269,13 @@ Layer decode_layer(const std::string& name, const std::vector<std::uint8_t>& blo
 }
 
 Layer decode_layer(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  Layer layer;
+  decode_layer_into(name, data, size, layer);
+  return layer;
+}
+
+void decode_layer_into(const std::string& name, const std::uint8_t* data, std::size_t size,
+                       Layer& layer) {
   Header h;
   if (size < sizeof(Header)) corrupt(name, "shorter than its header");
   std::memcpy(&h, data, sizeof(Header));
@@ -243,24 +286,33 @@ Layer decode_layer(const std::string& name, const std::uint8_t* data, std::size_
   const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
   if (h.raw_size != (h.has_mask ? (n + 7) / 8 : 0) + n * h.planes)
     corrupt(name, "payload size mismatch");
-  std::vector<std::uint8_t> payload(h.raw_size);
+  // The decompressed payload lives in a per-thread scratch buffer that keeps its pages.
+  thread_local std::vector<std::uint8_t> payload;
+  payload.resize(h.raw_size);
   const std::size_t got =
       ZSTD_decompress(payload.data(), payload.size(), data + sizeof(Header), size - sizeof(Header));
   if (ZSTD_isError(got) || got != payload.size()) corrupt(name, "compressed data does not decode");
 
-  Layer layer{name, h.width, h.height, {}, {Quantization(h.quantization), h.step}};
-  switch (ValueType(h.value_type)) {
-    case ValueType::u8:
-      layer.values = decode_values<std::uint8_t>(name, h, payload);
-      break;
-    case ValueType::f32:
-      layer.values = decode_values<float>(name, h, payload);
-      break;
-    case ValueType::f64:
-      layer.values = decode_values<double>(name, h, payload);
-      break;
+  // Decode fully before touching `layer`, so that a corrupt blob leaves it as it was.
+  Layer decoded{
+      name, h.width, h.height, std::move(layer.values), {Quantization(h.quantization), h.step}};
+  try {
+    switch (ValueType(h.value_type)) {
+      case ValueType::u8:
+        decode_into<std::uint8_t>(name, h, payload, decoded.values);
+        break;
+      case ValueType::f32:
+        decode_into<float>(name, h, payload, decoded.values);
+        break;
+      case ValueType::f64:
+        decode_into<double>(name, h, payload, decoded.values);
+        break;
+    }
+  } catch (...) {
+    layer.values = std::move(decoded.values);
+    throw;
   }
-  return layer;
+  layer = std::move(decoded);
 }
 
 }  // namespace vigil::storage

@@ -2,6 +2,9 @@
 
 #include <sodium.h>
 
+#include <algorithm>
+#include <exception>
+
 #include "schema.sql.hpp"
 
 namespace vigil::storage {
@@ -233,6 +236,21 @@ std::optional<LayerSetInfo> MapStore::latest_set(const std::string& camera_id,
 std::vector<Layer> MapStore::read_layers(const std::string& camera_id, const std::string& preset_id,
                                          const std::string& kind,
                                          const std::vector<std::string>& names) {
+  std::vector<Layer> layers;
+  read_layers_into(camera_id, preset_id, kind, names, layers);
+  return layers;
+}
+
+void MapStore::read_layers_into(const std::string& camera_id, const std::string& preset_id,
+                                const std::string& kind, const std::vector<std::string>& names,
+                                std::vector<Layer>& layers) {
+  std::vector<Layer> previous = std::move(layers);
+  layers.clear();
+  auto take_previous = [&](const std::string& name) {
+    for (Layer& l : previous)
+      if (l.name == name) return std::move(l);
+    return Layer{};
+  };
   // One read transaction: the set and its layers come from the same snapshot.
   Transaction snapshot(db_, false);
   const auto set = latest_set(camera_id, preset_id, kind);
@@ -241,25 +259,43 @@ std::vector<Layer> MapStore::read_layers(const std::string& camera_id, const std
                        preset_id + "'");
   auto s = db_.prepare("SELECT name, checksum, data FROM layers WHERE set_id=?1 ORDER BY name");
   s.bind(1, set->set_id);
-  std::vector<Layer> out;
-  while (s.step()) {
-    const std::string name = s.column_text(0);
-    if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
-    const auto blob = s.column_blob(2);
-    if (checksum_hex(blob.data(), blob.size()) != s.column_text(1))
-      throw StorageError("layer '" + name + "' of camera '" + camera_id + "' preset '" + preset_id +
-                         "' is corrupt: checksum mismatch");
-    out.push_back(decode_layer(name, blob.data(), blob.size()));
-  }
-  for (const auto& wanted : names) {
-    const bool found =
-        std::any_of(out.begin(), out.end(), [&](const Layer& l) { return l.name == wanted; });
-    if (!found)
-      throw StorageError("layer '" + wanted + "' not stored for camera '" + camera_id +
-                         "' preset '" + preset_id + "'");
+  try {
+    // Blobs are verified and copied out inside the snapshot, then decoded in parallel.
+    std::vector<std::vector<std::uint8_t>> blobs;
+    while (s.step()) {
+      const std::string name = s.column_text(0);
+      if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
+      const auto blob = s.column_blob(2);
+      if (checksum_hex(blob.data(), blob.size()) != s.column_text(1))
+        throw StorageError("layer '" + name + "' of camera '" + camera_id + "' preset '" +
+                           preset_id + "' is corrupt: checksum mismatch");
+      layers.push_back(take_previous(name));
+      layers.back().name = name;
+      blobs.emplace_back(blob.begin(), blob.end());
+    }
+    for (const auto& wanted : names) {
+      const bool found = std::any_of(layers.begin(), layers.end(),
+                                     [&](const Layer& l) { return l.name == wanted; });
+      if (!found)
+        throw StorageError("layer '" + wanted + "' not stored for camera '" + camera_id +
+                           "' preset '" + preset_id + "'");
+    }
+    std::vector<std::exception_ptr> errors(layers.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      try {
+        decode_layer_into(layers[k].name, blobs[k].data(), blobs[k].size(), layers[k]);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  } catch (...) {
+    layers.clear();
+    throw;
   }
   snapshot.commit();
-  return out;
 }
 
 std::vector<std::pair<std::string, std::string>> MapStore::layer_checksums(

@@ -8,13 +8,12 @@ namespace vigil::storage {
 namespace {
 
 template <typename T>
-const std::vector<T>& find_values(const std::vector<Layer>& layers, const char* name, int w,
-                                  int h) {
+std::vector<T>& find_values(std::vector<Layer>& layers, const char* name, int w, int h) {
   const auto it =
       std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == name; });
   if (it == layers.end())
     throw StorageError(std::string("geometry layer '") + name + "' is missing");
-  const auto* values = std::get_if<std::vector<T>>(&it->values);
+  auto* values = std::get_if<std::vector<T>>(&it->values);
   if (!values)
     throw StorageError(std::string("geometry layer '") + name + "' has the wrong value type");
   if (it->width_px != w || it->height_px != h)
@@ -39,7 +38,7 @@ std::vector<Layer> geometry_layers(const maps::PresetMaps& m) {
   return layers;
 }
 
-maps::PresetMaps preset_maps_from_layers(const std::vector<Layer>& layers) {
+maps::PresetMaps preset_maps_from_layers(std::vector<Layer> layers) {
   const auto cls =
       std::find_if(layers.begin(), layers.end(), [](const Layer& l) { return l.name == "class"; });
   if (cls == layers.end()) throw StorageError("geometry layer 'class' is missing");
@@ -54,11 +53,11 @@ maps::PresetMaps preset_maps_from_layers(const std::vector<Layer>& layers) {
                          std::to_string(classes[i]));
     m.pixel_class[i] = maps::PixelClass(classes[i]);
   }
-  m.lat_deg = find_values<double>(layers, "lat", m.width_px, m.height_px);
-  m.lon_deg = find_values<double>(layers, "lon", m.width_px, m.height_px);
-  m.elevation_m = find_values<float>(layers, "elevation", m.width_px, m.height_px);
-  m.distance_m = find_values<float>(layers, "distance", m.width_px, m.height_px);
-  m.coverage_m2 = find_values<float>(layers, "coverage", m.width_px, m.height_px);
+  m.lat_deg = std::move(find_values<double>(layers, "lat", m.width_px, m.height_px));
+  m.lon_deg = std::move(find_values<double>(layers, "lon", m.width_px, m.height_px));
+  m.elevation_m = std::move(find_values<float>(layers, "elevation", m.width_px, m.height_px));
+  m.distance_m = std::move(find_values<float>(layers, "distance", m.width_px, m.height_px));
+  m.coverage_m2 = std::move(find_values<float>(layers, "coverage", m.width_px, m.height_px));
   return m;
 }
 

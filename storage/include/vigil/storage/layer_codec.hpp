@@ -44,5 +44,9 @@ std::vector<std::uint8_t> encode_layer(const Layer& layer, int zstd_level = 9);
 // Throws StorageError on a malformed or truncated blob; never returns a partial layer.
 Layer decode_layer(const std::string& name, const std::vector<std::uint8_t>& blob);
 Layer decode_layer(const std::string& name, const std::uint8_t* data, std::size_t size);
+// The same, reusing the memory of `layer`'s values (a mast switching presets decodes into the
+// buffers it already has). On error `layer` keeps no partial values of the new blob.
+void decode_layer_into(const std::string& name, const std::uint8_t* data, std::size_t size,
+                       Layer& layer);
 
 }  // namespace vigil::storage

@@ -82,6 +82,11 @@ class MapStore {
   std::vector<Layer> read_layers(const std::string& camera_id, const std::string& preset_id,
                                  const std::string& kind,
                                  const std::vector<std::string>& names = {});
+  // The same into `layers`, reusing the memory of the layers of the same name already there.
+  // On error `layers` holds no half-read set: it is cleared.
+  void read_layers_into(const std::string& camera_id, const std::string& preset_id,
+                        const std::string& kind, const std::vector<std::string>& names,
+                        std::vector<Layer>& layers);
   // Checksums of the stored blobs of the latest set, by layer name.
   std::vector<std::pair<std::string, std::string>> layer_checksums(const std::string& camera_id,
                                                                    const std::string& preset_id,

@@ -19,6 +19,7 @@ inline constexpr double kCoverageLogStep = 2e-5;  // <= 0.001 % of the coverage
 
 std::vector<Layer> geometry_layers(const maps::PresetMaps& maps);
 // Throws StorageError when a layer is missing, of the wrong type or of the wrong size.
-maps::PresetMaps preset_maps_from_layers(const std::vector<Layer>& layers);
+// The layers' values are moved into the result.
+maps::PresetMaps preset_maps_from_layers(std::vector<Layer> layers);
 
 }  // namespace vigil::storage
