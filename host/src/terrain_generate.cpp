@@ -22,9 +22,9 @@ void write_demo_site(const std::string& path, const maps::SyntheticDatasetFiles&
     << std::filesystem::path(files.water_path).filename().string() << "\"\n\n"
     << "[[cameras]]\nid = \"cam0\"\nwidth_px = 1200\nheight_px = 676\n"
     << "fx_px = 1423.0\nfy_px = 1423.0\ncx_px = 600.0\ncy_px = 338.0\n\n"
-    << "[[cameras.presets]]\nid = \"p01\"\npan_deg = 0.0\ntilt_deg = -2.0\n\n"
-    << "[[cameras.presets]]\nid = \"p02\"\npan_deg = 330.0\ntilt_deg = -4.0\n\n"
-    << "[[cameras.presets]]\nid = \"p03\"\npan_deg = 45.0\ntilt_deg = -1.5\n";
+    << "[[cameras.presets]]\nid = \"p01\"\npan_deg = 0.0\ntilt_deg = -1.0\n\n"
+    << "[[cameras.presets]]\nid = \"p02\"\npan_deg = 330.0\ntilt_deg = -2.5\n\n"
+    << "[[cameras.presets]]\nid = \"p03\"\npan_deg = 45.0\ntilt_deg = -0.5\n";
 }
 
 }  // namespace

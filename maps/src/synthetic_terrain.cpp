@@ -74,9 +74,11 @@ SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
     for (int col = 0; col < spec.cols; ++col) {
       const double east = col * spec.spacing_m - half_w;
       const double rough = fbm(seed, east / 6000.0, north / 6000.0, 7);
+      // Ridged noise: sharp crests and gullies a few kilometres apart, as in real hills.
+      const double ridged = 1.0 - std::abs(fbm(seed + 5, east / 2500.0, north / 2500.0, 5));
       // Ridges wander north and south by a few hundred metres and vary in height.
       const double wander = 600.0 * fbm(seed + 11, east / 9000.0, 0.5, 3);
-      double h = 320.0 + 160.0 * rough;
+      double h = 320.0 + 160.0 * rough + 140.0 * ridged * ridged;
       h += (950.0 + 300.0 * fbm(seed + 21, east / 7000.0, 1.5, 3)) *
            gauss(north - L.high_ridge_north_m - wander, 2500.0);
       h += (330.0 + 120.0 * fbm(seed + 31, east / 4000.0, 2.5, 3)) *

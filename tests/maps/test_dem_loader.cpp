@@ -163,3 +163,30 @@ TEST_CASE("a water raster marks ground points as water", "[dem]") {
   CHECK(water > 100);
   CHECK(land > 100);
 }
+
+TEST_CASE("a Web-Mercator (EPSG:3857) DEM is accepted as input and measured in metres", "[dem]") {
+  TempDir dir;
+  constexpr double kR = 6378137.0;
+  // Heights as a function of geodetic position; the raster's posts are Mercator coordinates.
+  auto height_at = [](double lat, double lon) {
+    return 100 + 2000 * (lat - 45) + 1000 * (lon - 15);
+  };
+  auto from_mercator = [&](double x, double y) {
+    const double lon = x / kR * 180 / M_PI, lat = std::atan(std::sinh(y / kR)) * 180 / M_PI;
+    return height_at(lat, lon);
+  };
+  const double x0 = 15.0 * M_PI / 180 * kR - 6000,
+               y0 = kR * std::log(std::tan(M_PI / 4 + 45.0 * M_PI / 360)) + 6000;
+  write_test_raster(dir.file("merc.tif"), 3857, x0, y0, 20, 601, 601, from_mercator);
+  const SiteTerrain t =
+      load_site_terrain({dir.file("merc.tif")}, 45.0, 15.0, short_range(3000, 30));
+  const auto& raw = t.model.raw();
+  for (int r = 0; r < raw.grid.rows; r += 11)
+    for (int c = 0; c < raw.grid.cols; c += 11) {
+      const auto geo = lat_lon_of(t, c, r);
+      REQUIRE(raw.at(c, r) == Approx(height_at(geo.x(), geo.y())).margin(0.05));
+    }
+  // The grid is metric: 3 km of range needs ~3 km / 30 m posts each way, not the 1.41x more
+  // that Mercator "metres" at 45 N would suggest.
+  CHECK(raw.grid.cols == 2 * (100 + 1) + 1);
+}

@@ -171,3 +171,32 @@ TEST_CASE("a file that is not a map store is refused", "[map_store]") {
   CHECK_THROWS_WITH(MapStore::open_read_only(dir.file("other.db")),
                     Catch::Contains("not a Vigil map store"));
 }
+
+TEST_CASE("reading into a map cache reuses its buffers; a corrupt set leaves it empty",
+          "[map_store]") {
+  vigil::test::TempDir dir;
+  auto store = MapStore::open(dir.file("maps.db"));
+  store.write_layer_set(kSite, kCamera, kPreset, kGeometryKind,
+                        geometry_layers(sample_maps(64, 48, 1)), options());
+  std::vector<Layer> cache;
+  store.read_layers_into("cam0", "p01", kGeometryKind, {}, cache);
+  REQUIRE(cache.size() == 6);
+  const auto* distance =
+      std::get<std::vector<float>>(std::find_if(cache.begin(), cache.end(),
+                                                [](const Layer& l) { return l.name == "distance"; })
+                                       ->values)
+          .data();
+  store.read_layers_into("cam0", "p01", kGeometryKind, {}, cache);
+  const auto& again = *std::find_if(cache.begin(), cache.end(),
+                                    [](const Layer& l) { return l.name == "distance"; });
+  CHECK(std::get<std::vector<float>>(again.values).data() ==
+        distance);  // same memory, decoded again
+  CHECK(std::get<std::vector<float>>(again.values)[64 * 40] ==
+        Approx(sample_maps(64, 48, 1).distance_m[64 * 40]).epsilon(1e-4));
+
+  store.database().exec("UPDATE layers SET checksum = 'x' WHERE name = 'lat'");
+  CHECK_THROWS_AS(store.read_layers_into("cam0", "p01", kGeometryKind, {}, cache), StorageError);
+  CHECK(cache.empty());
+  CHECK_THROWS_WITH(store.read_layers("cam0", "p01", kGeometryKind, {"nope"}),
+                    Catch::Contains("'nope' not stored"));
+}
