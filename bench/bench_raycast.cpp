@@ -64,9 +64,9 @@ int main(int argc, char** argv) {
               g.cols, g.rows, g.spacing_m, load_s);
   std::printf("threads: %d (OMP_NUM_THREADS or all cores)\n\n", int(sysconf(_SC_NPROCESSORS_ONLN)));
   std::printf(
-      "| image | hierarchical s | dense reference s | speed-up | stored MB | decode ms | terrain "
-      "%% |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+      "| image | hierarchical s | dense reference s | speed-up | stored MB | decode ms (warm) "
+      "| decode ms (cold) | terrain %% |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
 
   struct Resolution {
     int w, h;
