@@ -74,13 +74,8 @@ std::int64_t MapStore::write_layer_set(const SiteRecord& site, const CameraRecor
          "INSERT INTO sites VALUES (?1,?2,?3,?4,?5,?6,?7) ON CONFLICT(site_id) DO UPDATE SET "
          "lat_deg=?2, lon_deg=?3, ground_elevation_m=?4, mast_height_m=?5, refraction_k=?6, "
          "max_range_m=?7")
-      .bind(1, site.site_id)
-      .bind(2, site.lat_deg)
-      .bind(3, site.lon_deg)
-      .bind(4, site.ground_elevation_m)
-      .bind(5, site.mast_height_m)
-      .bind(6, site.refraction_k)
-      .bind(7, site.max_range_m)
+      .bind_all(site.site_id, site.lat_deg, site.lon_deg, site.ground_elevation_m,
+                site.mast_height_m, site.refraction_k, site.max_range_m)
       .run();
   db_.prepare(
          "INSERT INTO cameras VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13) ON "
@@ -88,73 +83,48 @@ std::int64_t MapStore::write_layer_set(const SiteRecord& site, const CameraRecor
          "UPDATE SET site_id=?2, width_px=?3, height_px=?4, fx_px=?5, fy_px=?6, cx_px=?7, "
          "cy_px=?8, "
          "k1=?9, k2=?10, p1=?11, p2=?12, k3=?13")
-      .bind(1, camera.camera_id)
-      .bind(2, camera.site_id)
-      .bind(3, camera.width_px)
-      .bind(4, camera.height_px)
-      .bind(5, camera.fx_px)
-      .bind(6, camera.fy_px)
-      .bind(7, camera.cx_px)
-      .bind(8, camera.cy_px)
-      .bind(9, camera.distortion[0])
-      .bind(10, camera.distortion[1])
-      .bind(11, camera.distortion[2])
-      .bind(12, camera.distortion[3])
-      .bind(13, camera.distortion[4])
+      .bind_all(camera.camera_id, camera.site_id, camera.width_px, camera.height_px, camera.fx_px,
+                camera.fy_px, camera.cx_px, camera.cy_px, camera.distortion[0],
+                camera.distortion[1], camera.distortion[2], camera.distortion[3],
+                camera.distortion[4])
       .run();
   db_.prepare(
          "INSERT INTO presets VALUES (?1,?2,?3,?4,?5,?6,?7,?8) ON CONFLICT(camera_id, preset_id) "
          "DO UPDATE "
          "SET pan_deg=?3, tilt_deg=?4, roll_deg=?5, fx_px=?6, fy_px=?7, calibration_hash=?8")
-      .bind(1, preset.camera_id)
-      .bind(2, preset.preset_id)
-      .bind(3, preset.pan_deg)
-      .bind(4, preset.tilt_deg)
-      .bind(5, preset.roll_deg)
-      .bind(6, preset.fx_px)
-      .bind(7, preset.fy_px)
-      .bind(8, preset.calibration_hash)
+      .bind_all(preset.camera_id, preset.preset_id, preset.pan_deg, preset.tilt_deg,
+                preset.roll_deg, preset.fx_px, preset.fy_px, preset.calibration_hash)
       .run();
 
   auto next = db_.prepare(
       "SELECT COALESCE(MAX(version), 0) + 1 FROM layer_sets WHERE camera_id=?1 AND preset_id=?2 "
       "AND kind=?3");
-  next.bind(1, preset.camera_id).bind(2, preset.preset_id).bind(3, kind);
+  next.bind_all(preset.camera_id, preset.preset_id, kind);
   next.step();
   const std::int64_t version = next.column_int(0);
   db_.prepare(
          "INSERT INTO layer_sets (camera_id, preset_id, kind, version, created_at, dem_source, "
          "calibration_hash, width_px, height_px) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)")
-      .bind(1, preset.camera_id)
-      .bind(2, preset.preset_id)
-      .bind(3, kind)
-      .bind(4, version)
-      .bind(5, options.created_at_utc)
-      .bind(6, options.dem_source)
-      .bind(7, preset.calibration_hash)
-      .bind(8, layers.front().width_px)
-      .bind(9, layers.front().height_px)
+      .bind_all(preset.camera_id, preset.preset_id, kind, version, options.created_at_utc,
+                options.dem_source, preset.calibration_hash, layers.front().width_px,
+                layers.front().height_px)
       .run();
   const std::int64_t set_id = sqlite3_last_insert_rowid(db_.handle());
 
   auto insert = db_.prepare("INSERT INTO layers VALUES (?1,?2,?3,?4,?5,?6)");
   for (std::size_t k = 0; k < layers.size(); ++k) {
     insert.reset();
-    insert.bind(1, set_id)
-        .bind(2, layers[k].name)
-        .bind(3, layers[k].encoding.describe())
-        .bind(4, std::int64_t(blobs[k].size()))
-        .bind(5, checksum_hex(blobs[k].data(), blobs[k].size()))
+    insert
+        .bind_all(set_id, layers[k].name, layers[k].encoding.describe(),
+                  std::int64_t(blobs[k].size()), checksum_hex(blobs[k].data(), blobs[k].size()))
         .bind_blob(6, blobs[k])
         .run();
     if (options.after_layer_written) options.after_layer_written(layers[k].name);
   }
   db_.prepare(
          "DELETE FROM layer_sets WHERE camera_id=?1 AND preset_id=?2 AND kind=?3 AND version <= ?4")
-      .bind(1, preset.camera_id)
-      .bind(2, preset.preset_id)
-      .bind(3, kind)
-      .bind(4, version - std::max(options.keep_versions, 1))
+      .bind_all(preset.camera_id, preset.preset_id, kind,
+                version - std::max(options.keep_versions, 1))
       .run();
   t.commit();
   return version;
@@ -165,7 +135,7 @@ std::optional<PresetRecord> MapStore::preset(const std::string& camera_id,
   auto s = db_.prepare(
       "SELECT pan_deg, tilt_deg, roll_deg, fx_px, fy_px, calibration_hash FROM presets "
       "WHERE camera_id=?1 AND preset_id=?2");
-  s.bind(1, camera_id).bind(2, preset_id);
+  s.bind_all(camera_id, preset_id);
   if (!s.step()) return std::nullopt;
   return PresetRecord{camera_id,          preset_id,          s.column_double(0),
                       s.column_double(1), s.column_double(2), s.column_double(3),
@@ -226,7 +196,7 @@ std::optional<LayerSetInfo> MapStore::latest_set(const std::string& camera_id,
       "(SELECT COALESCE(SUM(stored_bytes), 0) FROM layers l WHERE l.set_id = s.set_id) "
       "FROM layer_sets s WHERE camera_id=?1 AND preset_id=?2 AND kind=?3 ORDER BY version DESC "
       "LIMIT 1");
-  s.bind(1, camera_id).bind(2, preset_id).bind(3, kind);
+  s.bind_all(camera_id, preset_id, kind);
   if (!s.step()) return std::nullopt;
   return LayerSetInfo{s.column_int(0),      s.column_int(1),      kind,
                       s.column_text(2),     s.column_text(3),     s.column_text(4),
