@@ -17,7 +17,8 @@ vigil_test(test_maps
   maps/test_camera.cpp
   maps/test_virtual_camera.cpp
   maps/test_raycast_analytic.cpp
-  maps/test_geodesy.cpp)
+  maps/test_geodesy.cpp
+  maps/test_fwi.cpp)
 target_link_libraries(test_maps PRIVATE vigil_maps opencv_core opencv_calib3d)
 
 vigil_test(test_maps_gdal
