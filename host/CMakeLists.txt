@@ -6,6 +6,8 @@ add_library(vigil_host
   src/maps_build.cpp
   src/maps_query.cpp
   src/maps_export.cpp
+  src/weather_csv.cpp
+  src/risk_fwi.cpp
 )
 target_include_directories(vigil_host PUBLIC include PRIVATE src)
 target_link_libraries(vigil_host

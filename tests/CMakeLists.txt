@@ -35,6 +35,7 @@ target_link_libraries(test_storage PRIVATE vigil_storage)
 vigil_test(test_host
   host/test_site_file.cpp
   host/test_cli.cpp
+  host/test_weather_csv.cpp
   support/gdal_fixtures.cpp)
 target_link_libraries(test_host PRIVATE vigil_host GDAL::GDAL nlohmann_json::nlohmann_json)
 add_dependencies(test_host vigil)

@@ -60,6 +60,24 @@ int main(int argc, char** argv) {
   e->add_option("--layer", exp.layer, "distance|coverage|class|lat|lon|elevation")->required();
   e->add_option("--out", exp.out_path, "output .png or .tif")->required();
 
+  auto* risk = app.add_subcommand("risk", "fire weather and fire risk")->require_subcommand(1);
+  RiskFwiArgs fwi;
+  auto* f = risk->add_subcommand(
+      "fwi", "the Canadian FWI System over daily noon weather (CSV in, CSV out)");
+  f->add_option("--weather", fwi.weather_path,
+                "daily weather CSV: yr, mon, day, temp, rh, ws, prec [, lat, long]")
+      ->required()
+      ->check(CLI::ExistingFile);
+  f->add_option("--lat", fwi.lat_deg,
+                "latitude for the day-length tables (default: the file's lat, else 55)")
+      ->check(CLI::Range(-90.0, 90.0));
+  f->add_option("--constants", fwi.constants, "cffdrs (default) or vanwagner")
+      ->capture_default_str();
+  f->add_option("--ffmc0", fwi.ffmc0, "start-up FFMC")->capture_default_str();
+  f->add_option("--dmc0", fwi.dmc0, "start-up DMC")->capture_default_str();
+  f->add_option("--dc0", fwi.dc0, "start-up DC")->capture_default_str();
+  f->add_option("--out", fwi.out_path, "output CSV (default: standard output)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (generate->parsed()) return terrain_generate(gen, std::cout);
@@ -80,6 +98,7 @@ int main(int argc, char** argv) {
       return maps_query(query, std::cout);
     }
     if (e->parsed()) return maps_export(exp, std::cout);
+    if (f->parsed()) return risk_fwi(fwi, std::cout);
   } catch (const std::exception& ex) {
     std::cerr << "vigil: error: " << ex.what() << "\n";
     return 1;

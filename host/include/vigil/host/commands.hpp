@@ -40,4 +40,13 @@ struct MapsExportArgs {
 };
 int maps_export(const MapsExportArgs& args, std::ostream& out);
 
+struct RiskFwiArgs {
+  std::string weather_path;
+  std::optional<double> lat_deg;
+  std::string constants = "cffdrs";  // or "vanwagner"
+  double ffmc0 = 85.0, dmc0 = 6.0, dc0 = 15.0;
+  std::optional<std::string> out_path;  // stdout when absent
+};
+int risk_fwi(const RiskFwiArgs& args, std::ostream& out);
+
 }  // namespace vigil::host
