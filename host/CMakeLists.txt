@@ -8,11 +8,13 @@ add_library(vigil_host
   src/maps_export.cpp
   src/weather_csv.cpp
   src/risk_fwi.cpp
+  src/risk_layers_file.cpp
+  src/risk_build.cpp
 )
 target_include_directories(vigil_host PUBLIC include PRIVATE src)
 target_link_libraries(vigil_host
-  PUBLIC vigil_maps
-  PRIVATE vigil_maps_gdal vigil_storage tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PUBLIC vigil_maps vigil_maps_gdal
+  PRIVATE vigil_storage tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_executable(vigil src/main.cpp)
 target_link_libraries(vigil PRIVATE vigil_host CLI11::CLI11)

@@ -10,6 +10,7 @@ add_library(vigil_maps
   src/preset_maps.cpp
   src/synthetic_terrain.cpp
   src/fwi.cpp
+  src/fire_risk.cpp
 )
 target_include_directories(vigil_maps PUBLIC include)
 target_link_libraries(vigil_maps PUBLIC Eigen3::Eigen PkgConfig::GEOGRAPHICLIB PRIVATE OpenMP::OpenMP_CXX)

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   e->add_option("--db", exp.db_path, "map store")->required()->check(CLI::ExistingFile);
   e->add_option("--camera", exp.camera_id, "camera id")->required();
   e->add_option("--preset", exp.preset_id, "preset id")->required();
-  e->add_option("--layer", exp.layer, "distance|coverage|class|lat|lon|elevation")->required();
+  e->add_option("--layer", exp.layer, "distance|coverage|class|lat|lon|elevation|fri")->required();
   e->add_option("--out", exp.out_path, "output .png or .tif")->required();
 
   auto* risk = app.add_subcommand("risk", "fire weather and fire risk")->require_subcommand(1);
@@ -77,6 +77,27 @@ int main(int argc, char** argv) {
   f->add_option("--dmc0", fwi.dmc0, "start-up DMC")->capture_default_str();
   f->add_option("--dc0", fwi.dc0, "start-up DC")->capture_default_str();
   f->add_option("--out", fwi.out_path, "output CSV (default: standard output)");
+
+  RiskBuildArgs risk_args;
+  auto add_risk_options = [&](CLI::App* cmd) {
+    cmd->add_option("--db", risk_args.db_path, "map store with the presets' geometry")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--layers", risk_args.layers_path, "fire-risk layers file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--weather", risk_args.weather_path, "daily weather CSV; its last day is today")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--constants", risk_args.constants,
+                    "FWI constants: cffdrs (default) or vanwagner");
+  };
+  auto* rb = risk->add_subcommand(
+      "build", "compute the static fire risk index and every preset's FRI layer");
+  add_risk_options(rb);
+  auto* ru = risk->add_subcommand(
+      "update", "the twice-a-day refresh: new weather on the stored static index");
+  add_risk_options(ru);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -99,6 +120,10 @@ int main(int argc, char** argv) {
     }
     if (e->parsed()) return maps_export(exp, std::cout);
     if (f->parsed()) return risk_fwi(fwi, std::cout);
+    if (rb->parsed() || ru->parsed()) {
+      risk_args.update = ru->parsed();
+      return risk_build(risk_args, std::cout);
+    }
   } catch (const std::exception& ex) {
     std::cerr << "vigil: error: " << ex.what() << "\n";
     return 1;

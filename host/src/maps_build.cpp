@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "clock.hpp"
 #include "progress_bar.hpp"
 #include "vigil/host/commands.hpp"
 #include "vigil/host/site_file.hpp"
@@ -17,15 +18,6 @@ namespace {
 // A camera standing less than this below the DEM surface at its own site is taken as a DEM
 // resolution effect (a summit smoothed by the grid) and accepted.
 constexpr double kUndergroundToleranceM = 0.5;
-
-std::string utc_now_iso8601() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
 
 // Everything that determines a preset's geometry layers, hashed: same hash, same maps.
 std::string calibration_hash(const SiteConfig& site, double ground_m, const maps::Intrinsics& k,

@@ -4,6 +4,7 @@
 
 #include "vigil/host/commands.hpp"
 #include "vigil/host/site_file.hpp"
+#include "vigil/maps/fire_risk.hpp"
 #include "vigil/maps/raster_io.hpp"
 #include "vigil/storage/map_store.hpp"
 #include "vigil/storage/preset_layers.hpp"
@@ -48,11 +49,11 @@ std::uint8_t class_grey(maps::PixelClass c) {
 }  // namespace
 
 int maps_export(const MapsExportArgs& args, std::ostream& out) {
-  static const std::vector<std::string> kLayers = {"distance", "coverage", "class",
-                                                   "lat",      "lon",      "elevation"};
+  static const std::vector<std::string> kLayers = {"distance", "coverage",  "class", "lat",
+                                                   "lon",      "elevation", "fri"};
   if (std::find(kLayers.begin(), kLayers.end(), args.layer) == kLayers.end())
     throw ConfigError("unknown layer '" + args.layer +
-                      "' (distance, coverage, class, lat, lon, elevation)");
+                      "' (distance, coverage, class, lat, lon, elevation, fri)");
   const std::string ext = std::filesystem::path(args.out_path).extension().string();
   if (ext != ".png" && ext != ".tif" && ext != ".tiff")
     throw ConfigError(args.out_path + ": the output must end in .png (preview) or .tif (values)");
@@ -61,26 +62,34 @@ int maps_export(const MapsExportArgs& args, std::ostream& out) {
   const auto maps = storage::preset_maps_from_layers(
       store.read_layers(args.camera_id, args.preset_id, storage::kGeometryKind));
   const std::size_t n = maps.pixel_class.size();
+  std::vector<float> fri;
+  if (args.layer == "fri")
+    fri = storage::fire_risk_from_layers(
+        store.read_layers(args.camera_id, args.preset_id, storage::kFireRiskKind), maps.width_px,
+        maps.height_px);
   std::vector<double> values(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (args.layer == "distance")
-      values[i] = maps.distance_m[i];
-    else if (args.layer == "coverage")
-      values[i] = maps.coverage_m2[i];
-    else if (args.layer == "class")
-      values[i] = double(maps.pixel_class[i]);
-    else if (args.layer == "lat")
-      values[i] = maps.lat_deg[i];
-    else if (args.layer == "lon")
-      values[i] = maps.lon_deg[i];
-    else
-      values[i] = maps.elevation_m[i];
-  }
+  auto copy = [&](const auto& source) { std::copy(source.begin(), source.end(), values.begin()); };
+  if (args.layer == "distance") copy(maps.distance_m);
+  if (args.layer == "coverage") copy(maps.coverage_m2);
+  if (args.layer == "lat") copy(maps.lat_deg);
+  if (args.layer == "lon") copy(maps.lon_deg);
+  if (args.layer == "elevation") copy(maps.elevation_m);
+  if (args.layer == "fri") copy(fri);
+  if (args.layer == "class")
+    std::transform(maps.pixel_class.begin(), maps.pixel_class.end(), values.begin(),
+                   [](maps::PixelClass c) { return double(c); });
   if (ext == ".png") {
     std::vector<std::uint8_t> grey;
     if (args.layer == "class") {
       grey.resize(n);
       std::transform(maps.pixel_class.begin(), maps.pixel_class.end(), grey.begin(), class_grey);
+    } else if (args.layer == "fri") {
+      // The paper's Fig. 6b: darker = lower risk, on the index's own 0..1 scale (not stretched,
+      // so that two days' previews compare).
+      grey.assign(n, 0);
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::isfinite(values[i]))
+          grey[i] = std::uint8_t(std::lround(std::clamp(values[i], 0.0, 1.0) * 255));
     } else {
       grey = grey_preview(values, args.layer == "coverage" || args.layer == "distance");
     }

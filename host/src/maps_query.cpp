@@ -3,6 +3,7 @@
 
 #include "vigil/host/commands.hpp"
 #include "vigil/host/site_file.hpp"
+#include "vigil/maps/fire_risk.hpp"
 #include "vigil/storage/map_store.hpp"
 #include "vigil/storage/preset_layers.hpp"
 
@@ -35,6 +36,18 @@ int maps_query(const MapsQueryArgs& args, std::ostream& out) {
   j["elevation_m"] = number_or_null(maps.elevation_m[i]);
   j["distance_m"] = number_or_null(maps.distance_m[i]);
   j["coverage_m2"] = number_or_null(maps.coverage_m2[i]);
+  // The fire risk index, when `vigil risk build` has run for this preset.
+  j["fri"] = nullptr;
+  j["fri_class"] = nullptr;
+  if (store.latest_set(args.camera_id, args.preset_id, storage::kFireRiskKind)) {
+    const auto fri = storage::fire_risk_from_layers(
+        store.read_layers(args.camera_id, args.preset_id, storage::kFireRiskKind), maps.width_px,
+        maps.height_px);
+    if (std::isfinite(fri[i])) {
+      j["fri"] = fri[i];
+      j["fri_class"] = maps::to_string(maps::fri_class(fri[i]));
+    }
+  }
   out << j.dump() << "\n";
   return 0;
 }

@@ -4,6 +4,7 @@ add_library(vigil_maps_gdal
   src/dem_loader.cpp
   src/raster_io.cpp
   src/synthetic_dataset.cpp
+  src/fire_risk_layers.cpp
 )
 target_include_directories(vigil_maps_gdal PUBLIC include PRIVATE src)
 target_link_libraries(vigil_maps_gdal PUBLIC vigil_maps PRIVATE GDAL::GDAL OpenMP::OpenMP_CXX)

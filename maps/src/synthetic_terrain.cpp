@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace vigil::maps {
 namespace {
@@ -48,6 +49,66 @@ double gauss(double d, double width) {
 
 constexpr double kDefaultHalfExtentM = 1999 * 30.0 / 2;
 
+// Land cover from height, slope, aspect and noise; a town, roads and past fires around it.
+void add_land_cover(SyntheticTerrain& t, std::uint64_t seed) {
+  const auto& s = t.spec;
+  const SyntheticLayout& L = t.layout;
+  const double half_w = (s.cols - 1) * s.spacing_m / 2, half_h = (s.rows - 1) * s.spacing_m / 2;
+  t.fuel.assign(t.heights_m.size(), std::uint8_t(SyntheticFuel::pine_forest));
+  auto h = [&](int c, int r) {
+    return double(t.heights_m[std::size_t(std::clamp(r, 0, s.rows - 1)) * s.cols +
+                              std::clamp(c, 0, s.cols - 1)]);
+  };
+  for (int r = 0; r < s.rows; ++r) {
+    for (int c = 0; c < s.cols; ++c) {
+      const std::size_t i = std::size_t(r) * s.cols + c;
+      const double east = c * s.spacing_m - half_w, north = half_h - r * s.spacing_m;
+      const double de = (h(c + 1, r) - h(c - 1, r)) / (2 * s.spacing_m);
+      const double dn = (h(c, r - 1) - h(c, r + 1)) / (2 * s.spacing_m);
+      const double slope_deg = std::atan(std::hypot(de, dn)) * 180 / M_PI;
+      const bool faces_south = dn > 0.02;  // terrain rising to the north faces south
+      const double noise = fbm(seed + 51, east / 1500.0, north / 1500.0, 4);
+      SyntheticFuel f = SyntheticFuel::pine_forest;
+      if (t.water[i])
+        f = SyntheticFuel::water;
+      else if (std::hypot(east - L.town_east_m, north - L.town_north_m) < L.town_radius_m)
+        f = SyntheticFuel::urban;
+      else if (h(c, r) > 1250 || slope_deg > 38)
+        f = SyntheticFuel::bare_rock;
+      else if (slope_deg < 4 && h(c, r) < 420)
+        f = SyntheticFuel::farmland;
+      else if (noise > 0.35)
+        f = SyntheticFuel::grassland;
+      else if (faces_south && h(c, r) < 900)
+        f = SyntheticFuel::maquis;
+      t.fuel[i] = std::uint8_t(f);
+    }
+  }
+  // Roads: along the lake's southern shore, from the town up the mast hill, north over the low
+  // ridge.
+  const Eigen::Vector2d town(L.town_east_m, L.town_north_m),
+      mast(L.mast_hill_east_m, L.mast_hill_north_m);
+  t.roads.push_back({{-half_w * 0.9, L.lake_north_m - 1.4 * L.lake_radius_m},
+                     town,
+                     {half_w * 0.9, L.town_north_m - 800}});
+  t.roads.push_back({town, (town + mast) / 2 + Eigen::Vector2d(700, 0), mast});
+  t.roads.push_back({town,
+                     {L.town_east_m + 1500, L.low_ridge_north_m},
+                     {L.town_east_m + 2500, L.high_ridge_north_m - 3000}});
+  for (int k = 0; k < 24; ++k) {
+    const double a = 2 * M_PI * k / 24.0;
+    t.town_outline.push_back(town + L.town_radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  // Past fires: a handful on the hills around, placed by the seed.
+  for (int k = 0; k < 12; ++k) {
+    const double u = double(mix(seed + 100 + std::uint64_t(k)) >> 11) / double(1ULL << 53);
+    const double v = double(mix(seed + 200 + std::uint64_t(k)) >> 11) / double(1ULL << 53);
+    t.past_fires.push_back(
+        {(u - 0.5) * 1.2 * half_w,
+         L.mast_hill_north_m * 0.5 + v * (L.high_ridge_north_m - L.mast_hill_north_m * 0.5)});
+  }
+}
+
 }  // namespace
 
 SyntheticLayout SyntheticLayout::scaled(double f) const {
@@ -60,7 +121,9 @@ SyntheticLayout SyntheticLayout::scaled(double f) const {
 
 SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
   const double half_extent_m = (std::min(spec.cols, spec.rows) - 1) * spec.spacing_m / 2;
-  SyntheticTerrain t{spec, SyntheticLayout{}.scaled(half_extent_m / kDefaultHalfExtentM), {}, {}};
+  SyntheticTerrain t;
+  t.spec = spec;
+  t.layout = SyntheticLayout{}.scaled(half_extent_m / kDefaultHalfExtentM);
   const SyntheticLayout& L = t.layout;
   t.heights_m.resize(std::size_t(spec.cols) * spec.rows);
   t.water.assign(t.heights_m.size(), 0);
@@ -100,6 +163,7 @@ SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
       t.heights_m[i] = float(h);
     }
   }
+  add_land_cover(t, seed);
   return t;
 }
 

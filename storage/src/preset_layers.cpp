@@ -12,12 +12,11 @@ std::vector<T>& find_values(std::vector<Layer>& layers, const char* name, int w,
   const auto it =
       std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == name; });
   if (it == layers.end())
-    throw StorageError(std::string("geometry layer '") + name + "' is missing");
+    throw StorageError(std::string("layer '") + name + "' is missing");
   auto* values = std::get_if<std::vector<T>>(&it->values);
-  if (!values)
-    throw StorageError(std::string("geometry layer '") + name + "' has the wrong value type");
+  if (!values) throw StorageError(std::string("layer '") + name + "' has the wrong value type");
   if (it->width_px != w || it->height_px != h)
-    throw StorageError(std::string("geometry layer '") + name + "' differs in size from 'class'");
+    throw StorageError(std::string("layer '") + name + "' differs in size from the others");
   return *values;
 }
 
@@ -59,6 +58,40 @@ maps::PresetMaps preset_maps_from_layers(std::vector<Layer> layers) {
   m.distance_m = std::move(find_values<float>(layers, "distance", m.width_px, m.height_px));
   m.coverage_m2 = std::move(find_values<float>(layers, "coverage", m.width_px, m.height_px));
   return m;
+}
+
+}  // namespace vigil::storage
+
+namespace vigil::storage {
+
+std::vector<Layer> fire_risk_layers(const std::vector<float>& fri, int w, int h) {
+  return {{"fri", w, h, fri, Encoding::linear_step(kFireRiskStep)}};
+}
+
+std::vector<float> fire_risk_from_layers(std::vector<Layer> layers, int w, int h) {
+  return std::move(find_values<float>(layers, "fri", w, h));
+}
+
+std::vector<Layer> geo_raster_layers(const maps::GeoRaster& r) {
+  return {{"value", r.cols, r.rows, r.values, Encoding::linear_step(kFireRiskStep)},
+          {"flags", r.cols, r.rows, r.flags, Encoding::exact()}};
+}
+
+maps::GeoRaster geo_raster_from_layers(const SiteRasterInfo& info, std::vector<Layer> layers) {
+  const auto value =
+      std::find_if(layers.begin(), layers.end(), [](const Layer& l) { return l.name == "value"; });
+  if (value == layers.end())
+    throw StorageError("site raster '" + info.name + "' has no 'value' layer");
+  maps::GeoRaster r;
+  r.lat0_deg = info.lat0_deg;
+  r.lon0_deg = info.lon0_deg;
+  r.dlat_deg = info.dlat_deg;
+  r.dlon_deg = info.dlon_deg;
+  r.cols = value->width_px;
+  r.rows = value->height_px;
+  r.values = std::move(find_values<float>(layers, "value", r.cols, r.rows));
+  r.flags = std::move(find_values<std::uint8_t>(layers, "flags", r.cols, r.rows));
+  return r;
 }
 
 }  // namespace vigil::storage

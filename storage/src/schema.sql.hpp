@@ -6,7 +6,7 @@
 
 namespace vigil::storage::detail {
 
-inline constexpr std::array<const char*, 1> kMigrations = {
+inline constexpr std::array<const char*, 2> kMigrations = {
     // 1: sites, cameras, presets, versioned layer sets
     R"sql(
 CREATE TABLE sites (
@@ -50,6 +50,29 @@ CREATE TABLE layers (
   checksum TEXT NOT NULL,
   data BLOB NOT NULL,
   PRIMARY KEY (set_id, name)
+);
+)sql",
+    // 2: site-level rasters (the static fire risk index), and a JSON note per layer set
+    R"sql(
+ALTER TABLE layer_sets ADD COLUMN info TEXT NOT NULL DEFAULT '{}';
+CREATE TABLE site_rasters (
+  raster_id INTEGER PRIMARY KEY,
+  site_id TEXT NOT NULL REFERENCES sites(site_id),
+  name TEXT NOT NULL,
+  version INTEGER NOT NULL,
+  created_at TEXT NOT NULL,
+  source TEXT NOT NULL,
+  lat0_deg REAL NOT NULL, lon0_deg REAL NOT NULL, dlat_deg REAL NOT NULL, dlon_deg REAL NOT NULL,
+  UNIQUE (site_id, name, version)
+);
+CREATE TABLE site_raster_layers (
+  raster_id INTEGER NOT NULL REFERENCES site_rasters(raster_id) ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  encoding TEXT NOT NULL,
+  stored_bytes INTEGER NOT NULL,
+  checksum TEXT NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY (raster_id, name)
 );
 )sql",
 };

@@ -49,4 +49,13 @@ struct RiskFwiArgs {
 };
 int risk_fwi(const RiskFwiArgs& args, std::ostream& out);
 
+struct RiskBuildArgs {
+  std::string db_path, layers_path, weather_path;
+  std::string constants = "cffdrs";
+  // false: `risk build`, the static index is computed from the GIS layers; true: `risk update`,
+  // the stored static index is reused when the layers file and its inputs are unchanged.
+  bool update = false;
+};
+int risk_build(const RiskBuildArgs& args, std::ostream& out);
+
 }  // namespace vigil::host

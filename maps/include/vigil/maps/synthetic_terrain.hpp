@@ -4,6 +4,7 @@
 // tens of kilometres away, on fractal noise. Same seed, same heights, on every platform
 // (own integer hash, no std:: distributions).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -24,8 +25,20 @@ struct SyntheticLayout {
   double lake_level_m = 180.0;
   double low_ridge_north_m = 5000.0;
   double high_ridge_north_m = 15000.0;
+  double town_east_m = 500.0, town_north_m = -4500.0, town_radius_m = 900.0;  // on the lake's shore
 
   SyntheticLayout scaled(double factor) const;
+};
+
+// Fuel classes of the synthetic land cover (a plainly synthetic sample, for the demo).
+enum class SyntheticFuel : std::uint8_t {
+  pine_forest = 1,
+  maquis = 2,
+  grassland = 3,
+  farmland = 4,
+  bare_rock = 5,
+  urban = 6,
+  water = 7
 };
 
 struct SyntheticTerrain {
@@ -33,6 +46,11 @@ struct SyntheticTerrain {
   SyntheticLayout layout;
   std::vector<float> heights_m;     // raster order: row 0 is the northernmost
   std::vector<std::uint8_t> water;  // 1 where the lake is
+  std::vector<std::uint8_t> fuel;   // SyntheticFuel per post
+  // Vector features in metres from the grid centre (east, north).
+  std::vector<std::vector<Eigen::Vector2d>> roads;
+  std::vector<Eigen::Vector2d> town_outline;
+  std::vector<Eigen::Vector2d> past_fires;
 };
 
 SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec);

@@ -14,7 +14,7 @@
 
 namespace vigil::storage {
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 struct SiteRecord {
   std::string site_id;
@@ -47,11 +47,22 @@ struct LayerSetInfo {
   std::string calibration_hash;
   int width_px = 0, height_px = 0;
   std::size_t stored_bytes = 0;
+  std::string info = "{}";  // JSON note of the writer (e.g. the day's FWI for a fire-risk set)
+};
+
+// A raster of a whole site on a latitude/longitude grid (cell (0, 0) centred at lat0, lon0, the
+// north-west corner), versioned like layer sets.
+struct SiteRasterInfo {
+  std::string site_id, name;
+  std::int64_t version = 0;
+  std::string created_at_utc, source;
+  double lat0_deg = 0, lon0_deg = 0, dlat_deg = 0, dlon_deg = 0;
 };
 
 struct WriteOptions {
   std::string created_at_utc;  // ISO 8601; the caller owns the clock
   std::string dem_source;
+  std::string info = "{}";
   int keep_versions = 3;  // older sets of the same kind are pruned in the same transaction
   int zstd_level = 9;
   // Test hook: called after each layer row is written, inside the open transaction.
@@ -92,11 +103,25 @@ class MapStore {
                                                                    const std::string& preset_id,
                                                                    const std::string& kind);
 
+  // Adds a version of a site raster (its layers in one transaction); returns the version.
+  std::int64_t write_site_raster(const SiteRasterInfo& info, const std::vector<Layer>& layers,
+                                 const WriteOptions& options);
+  // The newest version, checksums verified; nullopt when there is none.
+  std::optional<std::pair<SiteRasterInfo, std::vector<Layer>>> read_site_raster(
+      const std::string& site_id, const std::string& name);
+
   Database& database() { return db_; }
 
  private:
   explicit MapStore(Database db) : db_(std::move(db)) {}
   void migrate();
+  void insert_layer_rows(const std::string& table, const char* id_column, std::int64_t id,
+                         const std::vector<Layer>& layers,
+                         const std::vector<std::vector<std::uint8_t>>& blobs,
+                         const WriteOptions& options);
+  void read_layer_rows(const std::string& table, const char* id_column, std::int64_t id,
+                       const std::vector<std::string>& names, const std::string& owner,
+                       std::vector<Layer>& layers);
   Database db_;
 };
 

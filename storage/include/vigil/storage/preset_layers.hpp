@@ -23,3 +23,23 @@ std::vector<Layer> geometry_layers(const maps::PresetMaps& maps);
 maps::PresetMaps preset_maps_from_layers(std::vector<Layer> layers);
 
 }  // namespace vigil::storage
+
+#include "vigil/maps/fire_risk.hpp"
+#include "vigil/storage/map_store.hpp"
+
+namespace vigil::storage {
+
+// The fire-risk layer of a preset: its own kind, versioned apart from the geometry.
+inline constexpr const char* kFireRiskKind = "fri";
+inline constexpr double kFireRiskStep = 1e-4;  // FRI in [0, 1]: error <= 5e-5
+// The static index of a site, as a site raster.
+inline constexpr const char* kStaticRiskRaster = "fri_static";
+
+std::vector<Layer> fire_risk_layers(const std::vector<float>& fri, int width_px, int height_px);
+// Throws StorageError when the layer is missing or not of the given size.
+std::vector<float> fire_risk_from_layers(std::vector<Layer> layers, int width_px, int height_px);
+
+std::vector<Layer> geo_raster_layers(const maps::GeoRaster& raster);
+maps::GeoRaster geo_raster_from_layers(const SiteRasterInfo& info, std::vector<Layer> layers);
+
+}  // namespace vigil::storage

@@ -16,10 +16,14 @@ inline constexpr double kSyntheticCentreNorthing = 4815000.0;
 struct SyntheticDatasetFiles {
   std::string dem_path;
   std::string water_path;
+  // The plainly synthetic GIS sample for the fire risk index.
+  std::string fuel_path, roads_path, settlements_path, fires_path;
   double mast_lat_deg = 0.0, mast_lon_deg = 0.0;  // top of the mast hill
 };
 
-// Writes DEM.tif and DEM.water.tif beside it. Throws InputError naming the file on failure.
+// Writes DEM.tif and beside it DEM.water.tif, DEM.fuel.tif (SyntheticFuel classes) and
+// DEM.roads.geojson, DEM.settlements.geojson, DEM.fires.geojson (WGS84). Throws InputError
+// naming the file on failure.
 SyntheticDatasetFiles write_synthetic_terrain(const SyntheticTerrain& terrain,
                                               const std::string& dem_path);
 
