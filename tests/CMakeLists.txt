@@ -18,12 +18,14 @@ vigil_test(test_maps
   maps/test_virtual_camera.cpp
   maps/test_raycast_analytic.cpp
   maps/test_geodesy.cpp
-  maps/test_fwi.cpp)
+  maps/test_fwi.cpp
+  maps/test_fire_risk.cpp)
 target_link_libraries(test_maps PRIVATE vigil_maps opencv_core opencv_calib3d)
 
 vigil_test(test_maps_gdal
   maps/test_dem_loader.cpp
   maps/test_raycast_real_dem.cpp
+  maps/test_fire_risk_layers.cpp
   support/gdal_fixtures.cpp)
 target_link_libraries(test_maps_gdal PRIVATE vigil_maps vigil_maps_gdal GDAL::GDAL)
 
@@ -36,6 +38,7 @@ vigil_test(test_host
   host/test_site_file.cpp
   host/test_cli.cpp
   host/test_weather_csv.cpp
+  host/test_risk_layers_file.cpp
   support/gdal_fixtures.cpp)
 target_link_libraries(test_host PRIVATE vigil_host GDAL::GDAL nlohmann_json::nlohmann_json)
 add_dependencies(test_host vigil)

@@ -183,3 +183,59 @@ TEST_CASE("a DEM covering part of the view: those pixels are beyond and counted"
   const double max_m = std::stod(numbers.substr(numbers.rfind('/', numbers.find(" m;")) + 1));
   CHECK(max_m < 420.0);  // no ground point past the end of the DEM
 }
+
+TEST_CASE("risk build and update: FRI per preset, geometry untouched, weather matters",
+          "[cli][risk]") {
+  TempDir dir;
+  const std::string t = dir.file("t");
+  REQUIRE(
+      run_command(kVigil + " terrain generate --size 400 --seed 2 --out " + t + ".tif").exit_code ==
+      0);
+  REQUIRE(run_command(kVigil + " maps build --site " + t + ".site.toml --dem " + t + ".tif --out " +
+                      dir.file("m.db") + " --preset p02")
+              .exit_code == 0);
+  const std::string db = " --db " + dir.file("m.db");
+  const std::string args = db + " --layers " + t + ".layers.toml --weather ";
+  auto geometry_checksums = [&] {
+    return run_command("sqlite3 " + dir.file("m.db") +
+                       " \"SELECT name, checksum FROM layers l JOIN layer_sets s USING (set_id) "
+                       "WHERE kind = "
+                       "'geometry' ORDER BY name\"")
+        .output;
+  };
+  const std::string before = geometry_checksums();
+  REQUIRE(before.find("distance|") != std::string::npos);
+
+  const auto build = run_command(kVigil + " risk build" + args + t + ".weather.csv");
+  INFO(build.output);
+  REQUIRE(build.exit_code == 0);
+  CHECK_THAT(build.output,
+             Catch::Contains("cam0/p02: FRI mean") && Catch::Contains("static fire risk index v1"));
+  const std::string pixel = " --camera cam0 --preset p02 --pixel 600,400";
+  const auto hot = nlohmann::json::parse(run_command(kVigil + " maps query" + db + pixel).output);
+  REQUIRE(hot["fri"].is_number());
+  CHECK(hot["fri"].get<double>() > 0.0);
+  CHECK(hot["fri_class"].is_string());
+
+  // A cool wet day: only the weather changes; the static index is reused.
+  write_file(dir.file("wet.csv"),
+             "yr,mon,day,temp,rh,ws,prec\n2026,7,1,14,95,3,25\n2026,7,2,13,98,2,30\n");
+  const auto update = run_command(kVigil + " risk update" + args + dir.file("wet.csv"));
+  INFO(update.output);
+  REQUIRE(update.exit_code == 0);
+  CHECK_THAT(update.output, Catch::Contains("reused (layers unchanged)"));
+  const auto wet = nlohmann::json::parse(run_command(kVigil + " maps query" + db + pixel).output);
+  CHECK(wet["fri"].get<double>() < hot["fri"].get<double>());
+  CHECK(geometry_checksums() == before);
+
+  // A bad weather file writes nothing: the FRI stays as it was.
+  write_file(dir.file("bad.csv"), "yr,mon,day,temp,rh,ws,prec\n2026,7,1,14,130,3,25\n");
+  const auto bad = run_command(kVigil + " risk update" + args + dir.file("bad.csv"));
+  CHECK(bad.exit_code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("bad.csv:2: column 'rh': 130 is outside [0, 100]"));
+  const auto after = nlohmann::json::parse(run_command(kVigil + " maps query" + db + pixel).output);
+  CHECK(after["fri"] == wet["fri"]);
+  REQUIRE(run_command(kVigil + " maps export" + db +
+                      " --camera cam0 --preset p02 --layer fri --out " + dir.file("fri.png"))
+              .exit_code == 0);
+}
