@@ -2,3 +2,7 @@
 add_executable(bench_raycast bench_raycast.cpp)
 target_link_libraries(bench_raycast PRIVATE vigil_maps vigil_maps_gdal vigil_storage)
 target_compile_definitions(bench_raycast PRIVATE VIGIL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_executable(bench_fire_risk bench_fire_risk.cpp)
+target_link_libraries(bench_fire_risk PRIVATE vigil_host vigil_maps vigil_maps_gdal vigil_storage OpenMP::OpenMP_CXX)
+target_compile_definitions(bench_fire_risk PRIVATE VIGIL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -1,4 +1,5 @@
 // vigil risk build / update: the per-preset fire risk index layer from the stored ground points.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -7,6 +8,7 @@
 
 #include "clock.hpp"
 #include "vigil/host/commands.hpp"
+#include "vigil/host/fire_risk_refresh.hpp"
 #include "vigil/host/risk_layers_file.hpp"
 #include "vigil/host/site_file.hpp"
 #include "vigil/host/weather_csv.hpp"
@@ -67,6 +69,45 @@ maps::GeoRaster static_index(storage::MapStore& store, const RiskLayersConfig& c
 
 }  // namespace
 
+FriRefresh refresh_preset_fri(storage::MapStore& store, const storage::PresetRecord& preset,
+                              const maps::GeoRaster& static_index, double factor, float outside,
+                              const std::string& info_json, const std::string& created_at_utc,
+                              const std::string& source) {
+  auto geometry = store.read_layers(preset.camera_id, preset.preset_id, storage::kGeometryKind,
+                                    {"class", "lat", "lon"});
+  maps::PresetMaps ground;
+  for (auto& l : geometry) {
+    ground.width_px = l.width_px;
+    ground.height_px = l.height_px;
+    if (l.name == "class") {
+      const auto& c = std::get<std::vector<std::uint8_t>>(l.values);
+      ground.pixel_class.resize(c.size());
+      std::transform(c.begin(), c.end(), ground.pixel_class.begin(),
+                     [](std::uint8_t v) { return maps::PixelClass(v); });
+    } else {
+      (l.name == "lat" ? ground.lat_deg : ground.lon_deg) =
+          std::move(std::get<std::vector<double>>(l.values));
+    }
+  }
+  FriRefresh out{maps::sample_fire_risk(ground, static_index, factor, outside), ground.width_px,
+                 ground.height_px};
+  nlohmann::json info = nlohmann::json::parse(info_json);
+  info["outside_pixels"] = out.sampling.outside;
+  for (int k = 0; k < maps::kRiskInputs; ++k)
+    info["defaulted_pixels"][maps::to_string(maps::RiskInput(k))] = out.sampling.defaulted[k];
+  storage::WriteOptions write;
+  write.created_at_utc = created_at_utc;
+  write.dem_source = source;
+  write.info = info.dump();
+  write.zstd_level = 3;  // refreshed twice a day for every preset: fast compression matters more
+  const auto camera = *store.camera(preset.camera_id);
+  const auto site = *store.site(camera.site_id);
+  store.write_layer_set(
+      site, camera, preset, storage::kFireRiskKind,
+      storage::fire_risk_layers(out.sampling.fri, ground.width_px, ground.height_px), write);
+  return out;
+}
+
 int risk_build(const RiskBuildArgs& args, std::ostream& out) {
   const RiskLayersConfig config = parse_risk_layers_file(args.layers_path);
   const WeatherTable weather = read_weather_csv(args.weather_path);
@@ -97,43 +138,17 @@ int risk_build(const RiskBuildArgs& args, std::ostream& out) {
 
     for (const auto& preset : site_presets) {
       const auto t0 = Clock::now();
-      auto geometry = store.read_layers(preset.camera_id, preset.preset_id, storage::kGeometryKind,
-                                        {"class", "lat", "lon"});
-      maps::PresetMaps ground;
-      for (auto& l : geometry) {
-        ground.width_px = l.width_px;
-        ground.height_px = l.height_px;
-        if (l.name == "class") {
-          const auto& c = std::get<std::vector<std::uint8_t>>(l.values);
-          ground.pixel_class.assign(c.size(), maps::PixelClass::beyond);
-          for (std::size_t i = 0; i < c.size(); ++i)
-            ground.pixel_class[i] = maps::PixelClass(c[i]);
-        } else {
-          (l.name == "lat" ? ground.lat_deg : ground.lon_deg) =
-              std::move(std::get<std::vector<double>>(l.values));
-        }
-      }
-      const maps::FriSampling fri = maps::sample_fire_risk(
-          ground, raster, factor, outside_value(config.layers.model, factor));
       nlohmann::json info = {
           {"fwi", today.fwi},
           {"danger_class", danger},
           {"weather_factor", factor},
           {"weather_date", std::to_string(last.year) + "-" + std::to_string(last.month) + "-" +
                                std::to_string(last.day)},
-          {"layers_hash", config.content_hash},
-          {"outside_pixels", fri.outside}};
-      for (int k = 0; k < maps::kRiskInputs; ++k)
-        info["defaulted_pixels"][maps::to_string(maps::RiskInput(k))] = fri.defaulted[k];
-      storage::WriteOptions write;
-      write.created_at_utc = utc_now_iso8601();
-      write.dem_source = config.path;
-      write.info = info.dump();
-      const auto camera = *store.camera(preset.camera_id);
-      store.write_layer_set(site, camera, preset, storage::kFireRiskKind,
-                            storage::fire_risk_layers(fri.fri, ground.width_px, ground.height_px),
-                            write);
-
+          {"layers_hash", config.content_hash}};
+      const FriRefresh refreshed = refresh_preset_fri(store, preset, raster, factor,
+                                                      outside_value(config.layers.model, factor),
+                                                      info.dump(), utc_now_iso8601(), config.path);
+      const maps::FriSampling& fri = refreshed.sampling;
       std::size_t classes[5] = {}, ground_pixels = 0;
       double sum = 0;
       for (float v : fri.fri)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <sstream>
 
 #include "vigil/storage/sqlite.hpp"
@@ -76,9 +77,14 @@ std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Laye
     throw StorageError("layer '" + layer.name + "' has " + std::to_string(n) + " values for " +
                        std::to_string(layer.width_px) + "x" + std::to_string(layer.height_px) +
                        " pixels");
-  std::vector<std::uint8_t> mask((n + 7) / 8, 0);
+  // Per-thread scratch that keeps its pages between layers (first-touch page faults cost more
+  // than the encoding itself on small machines).
+  thread_local std::vector<std::uint8_t> mask;
+  thread_local std::vector<std::uint32_t> residuals;
+  thread_local std::vector<std::uint8_t> payload;
+  mask.assign((n + 7) / 8, 0);
+  residuals.resize(n);
   bool any_invalid = false;
-  std::vector<std::uint32_t> residuals(n);
   std::uint32_t largest = 0;
   std::int64_t code_min = 0, code_max = 0;
   bool any_valid = false;
@@ -102,7 +108,7 @@ std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Laye
                      : largest < (1u << 24) ? 3
                                             : 4;
 
-  std::vector<std::uint8_t> payload(n * std::size_t(planes) + (any_invalid ? mask.size() : 0));
+  payload.resize(n * std::size_t(planes) + (any_invalid ? mask.size() : 0));
   std::uint8_t* out = payload.data();
   if (any_invalid) out = std::copy(mask.begin(), mask.end(), out);
   for (int p = 0; p < planes; ++p)
@@ -123,13 +129,18 @@ std::vector<std::uint8_t> encode_values(const std::vector<T>& values, const Laye
   const std::size_t bound = ZSTD_compressBound(payload.size());
   if (ZSTD_isError(bound) || bound > (std::size_t(1) << 40))
     throw StorageError("layer too large to compress");
-  std::vector<std::uint8_t> blob(sizeof(Header) + bound);
-  std::memcpy(blob.data(), &h, sizeof(Header));
+  thread_local std::vector<std::uint8_t> packed_scratch;
+  packed_scratch.resize(bound);
+  // One compression context per thread: ZSTD_compress would allocate and clear a new one per call.
+  thread_local std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> context(ZSTD_createCCtx(),
+                                                                            &ZSTD_freeCCtx);
   const std::size_t packed =
-      ZSTD_compress(blob.data() + sizeof(Header), blob.size() - sizeof(Header), payload.data(),
-                    payload.size(), zstd_level);
+      ZSTD_compressCCtx(context.get(), packed_scratch.data(), packed_scratch.size(), payload.data(),
+                        payload.size(), zstd_level);
   if (ZSTD_isError(packed)) throw StorageError(std::string("zstd: ") + ZSTD_getErrorName(packed));
-  blob.resize(sizeof(Header) + packed);
+  std::vector<std::uint8_t> blob(sizeof(Header) + packed);
+  std::memcpy(blob.data(), &h, sizeof(Header));
+  std::memcpy(blob.data() + sizeof(Header), packed_scratch.data(), packed);
   return blob;
 }
 
@@ -288,9 +299,11 @@ void decode_layer_into(const std::string& name, const std::uint8_t* data, std::s
     corrupt(name, "payload size mismatch");
   // The decompressed payload lives in a per-thread scratch buffer that keeps its pages.
   thread_local std::vector<std::uint8_t> payload;
+  thread_local std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> dcontext(ZSTD_createDCtx(),
+                                                                             &ZSTD_freeDCtx);
   payload.resize(h.raw_size);
-  const std::size_t got =
-      ZSTD_decompress(payload.data(), payload.size(), data + sizeof(Header), size - sizeof(Header));
+  const std::size_t got = ZSTD_decompressDCtx(dcontext.get(), payload.data(), payload.size(),
+                                              data + sizeof(Header), size - sizeof(Header));
   if (ZSTD_isError(got) || got != payload.size()) corrupt(name, "compressed data does not decode");
 
   // Decode fully before touching `layer`, so that a corrupt blob leaves it as it was.
