@@ -60,7 +60,8 @@ double static_fire_risk(const RiskCell& cell, const FireRiskModel& m, std::uint8
     if (std::isnan(v)) {
       score = m.defaults[k];
       // Flat ground has a slope but no aspect: neutral, and not a gap in the data.
-      const bool flat = RiskInput(k) == RiskInput::aspect && !std::isnan(cell.values[int(RiskInput::slope)]);
+      const bool flat =
+          RiskInput(k) == RiskInput::aspect && !std::isnan(cell.values[int(RiskInput::slope)]);
       if (!flat) missing |= std::uint8_t(1u << k);
     } else {
       score = sub_score(RiskInput(k), v, m);

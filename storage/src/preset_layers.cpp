@@ -11,8 +11,7 @@ template <typename T>
 std::vector<T>& find_values(std::vector<Layer>& layers, const char* name, int w, int h) {
   const auto it =
       std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == name; });
-  if (it == layers.end())
-    throw StorageError(std::string("layer '") + name + "' is missing");
+  if (it == layers.end()) throw StorageError(std::string("layer '") + name + "' is missing");
   auto* values = std::get_if<std::vector<T>>(&it->values);
   if (!values) throw StorageError(std::string("layer '") + name + "' has the wrong value type");
   if (it->width_px != w || it->height_px != h)

@@ -114,7 +114,8 @@ TEST_CASE("kernel density peaks at 1 on the fires", "[fire_risk]") {
   // (50 m) inwards from each fire.
   auto k = [](double x) { return std::exp(-0.5 * x * x / (200.0 * 200)); };
   const double peak = k(50) + k(450);
-  CHECK(d[20 * 41 + 25] == Approx(2 * std::exp(-0.5 * 250.0 * 250 / (200.0 * 200)) / peak).epsilon(1e-4));
+  CHECK(d[20 * 41 + 25] ==
+        Approx(2 * std::exp(-0.5 * 250.0 * 250 / (200.0 * 200)) / peak).epsilon(1e-4));
   CHECK(d[0] < 1e-6);
 }
 
