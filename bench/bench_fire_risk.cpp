@@ -11,28 +11,14 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "bench_support.hpp"
 #include "vigil/host/fire_risk_refresh.hpp"
 #include "vigil/maps/dem_loader.hpp"
 #include "vigil/maps/preset_maps.hpp"
 #include "vigil/storage/preset_layers.hpp"
 
 using namespace vigil;
-using Clock = std::chrono::steady_clock;
-
-namespace {
-
-template <typename F>
-double best_of(int runs, F&& f) {
-  double best = 1e300;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
-  }
-  return best;
-}
-
-}  // namespace
+using bench::best_of;
 
 int main(int argc, char** argv) {
   const std::string dem =

@@ -13,35 +13,23 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "vigil/maps/dem_loader.hpp"
 #include "vigil/maps/preset_maps.hpp"
 #include "vigil/storage/map_store.hpp"
 #include "vigil/storage/preset_layers.hpp"
 
 using namespace vigil;
-using Clock = std::chrono::steady_clock;
+using bench::best_of;
+using bench::Clock;
+using bench::seconds_since;
 
 namespace {
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 double peak_rss_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return double(usage.ru_maxrss) / 1024.0;
-}
-
-template <typename F>
-double best_of(int runs, F&& f) {
-  double best = 1e300;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    best = std::min(best, seconds_since(t0));
-  }
-  return best;
 }
 
 }  // namespace

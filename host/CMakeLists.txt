@@ -1,6 +1,7 @@
 # vigil_host: the host CLI's commands as a library (tested directly); vigil: the thin executable.
 add_library(vigil_host
   src/site_file.cpp
+  src/toml_reader.cpp
   src/progress_bar.cpp
   src/terrain_generate.cpp
   src/maps_build.cpp

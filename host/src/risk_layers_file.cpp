@@ -44,15 +44,7 @@ std::string describe_file(const std::string& file) {
 }  // namespace
 
 RiskLayersConfig parse_risk_layers_text(const std::string& text, const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << path << ":" << e.source().begin.line << ":" << e.source().begin.column
-      << ": invalid TOML: " << e.description();
-    throw ConfigError(s.str());
-  }
+  const toml::table root = parse_toml(text, path);
   RiskLayersConfig c;
   c.path = path;
   auto& L = c.layers;
@@ -163,11 +155,7 @@ RiskLayersConfig parse_risk_layers_text(const std::string& text, const std::stri
 }
 
 RiskLayersConfig parse_risk_layers_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the layers file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_risk_layers_text(buffer.str(), path);
+  return parse_risk_layers_text(read_config_text(path, "layers file"), path);
 }
 
 }  // namespace vigil::host

@@ -94,15 +94,7 @@ maps::Intrinsics CameraConfig::intrinsics_for(const PresetConfig& preset) const 
 }
 
 SiteConfig parse_site_text(const std::string& text, const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << path << ":" << e.source().begin.line << ":" << e.source().begin.column
-      << ": invalid TOML: " << e.description();
-    throw ConfigError(s.str());
-  }
+  const toml::table root = parse_toml(text, path);
   SiteConfig site;
   site.path = path;
   {
@@ -144,11 +136,7 @@ SiteConfig parse_site_text(const std::string& text, const std::string& path) {
 }
 
 SiteConfig parse_site_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the site file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_site_text(buffer.str(), path);
+  return parse_site_text(read_config_text(path, "site file"), path);
 }
 
 }  // namespace vigil::host

@@ -14,6 +14,12 @@
 
 namespace vigil::host {
 
+// The whole text of a config file; `what` names it in the error ("site file").
+std::string read_config_text(const std::string& path, const std::string& what);
+
+// Parses TOML; a syntax error becomes a ConfigError "file:line:column: invalid TOML: ...".
+toml::table parse_toml(const std::string& text, const std::string& path);
+
 // Remembers which keys it read so that unknown keys (typos) can be reported.
 class TableReader {
  public:

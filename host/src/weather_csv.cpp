@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "toml_reader.hpp"
 #include "vigil/host/site_file.hpp"
 
 namespace vigil::host {
@@ -131,11 +132,7 @@ WeatherTable parse_weather_csv(const std::string& text, const std::string& path)
 }
 
 WeatherTable read_weather_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the weather file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_weather_csv(buffer.str(), path);
+  return parse_weather_csv(read_config_text(path, "weather file"), path);
 }
 
 std::vector<maps::FwiDay> run_fwi(const WeatherTable& table, const FwiRunOptions& options) {
