@@ -21,12 +21,9 @@ using namespace vigil;
 using bench::best_of;
 
 int main(int argc, char** argv) {
-  const std::string dem =
-      argc > 1 ? argv[1] : std::string(VIGIL_SHARED_DATA_DIR) + "/dem/N47E009.hgt";
-  if (!std::filesystem::exists(dem)) {
-    std::fprintf(stderr, "SKIPPED: %s is absent\n", dem.c_str());
-    return 0;
-  }
+  const auto dem_path = bench::benchmark_dem(argc, argv);
+  if (!dem_path) return 0;
+  const std::string& dem = *dem_path;
   omp_set_num_threads(1);  // the target is for one core
   constexpr double lat = 47.5065, lon = 9.7802;
   maps::TerrainLoadOptions load;

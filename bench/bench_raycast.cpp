@@ -35,12 +35,9 @@ double peak_rss_mb() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dem =
-      argc > 1 ? argv[1] : std::string(VIGIL_SHARED_DATA_DIR) + "/dem/N47E009.hgt";
-  if (!std::filesystem::exists(dem)) {
-    std::fprintf(stderr, "SKIPPED: %s is absent\n", dem.c_str());
-    return 0;
-  }
+  const auto dem_path = bench::benchmark_dem(argc, argv);
+  if (!dem_path) return 0;
+  const std::string& dem = *dem_path;
   constexpr double lat = 47.5065, lon = 9.7802, camera_z = 1060.0 + 12.0;
   maps::TerrainLoadOptions load;
   load.max_range_m = 40000;

@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
 
 namespace vigil::bench {
 
@@ -22,6 +26,16 @@ double best_of(int runs, F&& f) {
     best = std::min(best, seconds_since(t0));
   }
   return best;
+}
+
+// The DEM to benchmark on: the first argument, else the shared SRTM tile; nullopt (and a
+// SKIPPED line) when it is absent.
+inline std::optional<std::string> benchmark_dem(int argc, char** argv) {
+  const std::string dem =
+      argc > 1 ? argv[1] : std::string(VIGIL_SHARED_DATA_DIR) + "/dem/N47E009.hgt";
+  if (std::filesystem::exists(dem)) return dem;
+  std::fprintf(stderr, "SKIPPED: %s is absent\n", dem.c_str());
+  return std::nullopt;
 }
 
 }  // namespace vigil::bench
