@@ -15,6 +15,7 @@ packages=(
   libtomlplusplus-dev         # site files
   nlohmann-json3-dev          # JSON output
   libcli11-dev                # command lines
+  gnuplot-nox                 # observer quality graphs of the evaluation
 )
 missing=()
 for p in "${packages[@]}"; do

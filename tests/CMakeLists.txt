@@ -42,3 +42,8 @@ vigil_test(test_host
   support/gdal_fixtures.cpp)
 target_link_libraries(test_host PRIVATE vigil_host GDAL::GDAL nlohmann_json::nlohmann_json)
 add_dependencies(test_host vigil)
+
+vigil_test(test_eval
+  eval/test_measures.cpp
+  eval/test_dataset_runner.cpp)
+target_link_libraries(test_eval PRIVATE vigil_eval opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)

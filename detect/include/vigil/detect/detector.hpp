@@ -1,0 +1,71 @@
+#pragma once
+// The detector interface every smoke detection method implements (the three methods of the
+// paper come with issue #5). Pure: frames and maps in, regions out; no files, clocks or sockets.
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vigil::detect {
+
+// Per-pixel maps of the preset the frames come from (all optional: empty Mats when unknown).
+struct SceneMaps {
+  cv::Mat1b pixel_class;  // 0 terrain, 1 sky, 2 beyond, 3 water (maps::PixelClass)
+  cv::Mat1f distance_m;   // NaN without ground point
+  cv::Mat1f coverage_m2;  // m^2 per pixel, NaN without ground point
+  cv::Mat1f fri;          // fire risk index 0..1, NaN without ground point
+  cv::Mat1d lat_deg, lon_deg;
+  bool empty() const { return pixel_class.empty(); }
+};
+
+struct Region {
+  int track_id = 0;
+  cv::Rect bbox;
+  cv::Mat1b mask;  // bbox-sized, 255 inside the region
+  int pixel_count = 0;
+  double area_min_m2 = 0;  // the paper's min coverage x pixel count (§5)
+  double area_sum_m2 = 0;  // sum of the pixels' coverages
+  double distance_min_m = 0, distance_median_m = 0;
+  std::optional<double> lat_deg,
+      lon_deg;  // where the smoke rises: the region's lowest terrain pixel
+  double mean_fri = 0;
+  double score = 0;
+  std::uint32_t stages_passed = 0;  // bit per stage of the method
+  bool alarm = false;
+};
+
+struct FrameResult {
+  std::vector<Region> regions;
+};
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+  virtual std::string name() const = 0;
+  // One frame (8-bit BGR) at time t_s; frames come in time order.
+  virtual FrameResult process(const cv::Mat& bgr, double t_s) = 0;
+};
+
+// The alarm regions of a frame as one full-size mask (255 inside an alarm region).
+cv::Mat1b alarm_mask(const FrameResult& result, cv::Size size);
+
+// A trivial frame-difference detector: the evaluation harness's test fixture and the floor any
+// real method must beat. Not one of the paper's methods.
+class FrameDifferenceFloor : public Detector {
+ public:
+  explicit FrameDifferenceFloor(double threshold_grey = 12.0, int min_pixels = 20)
+      : threshold_grey_(threshold_grey), min_pixels_(min_pixels) {}
+  std::string name() const override { return "floor"; }
+  FrameResult process(const cv::Mat& bgr, double t_s) override;
+
+ private:
+  double threshold_grey_;
+  int min_pixels_;
+  cv::Mat1b previous_;
+};
+
+}  // namespace vigil::detect

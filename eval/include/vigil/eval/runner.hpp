@@ -1,0 +1,64 @@
+#pragma once
+// Runs a detector over datasets and scores it with the paper's measures (§6).
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vigil/detect/detector.hpp"
+#include "vigil/eval/dataset.hpp"
+#include "vigil/eval/measures.hpp"
+
+namespace vigil::eval {
+
+struct FrameOutcome {
+  std::size_t frame = 0;
+  double t_s = 0;
+  bool gt_smoke = false;
+  bool alarm = false;    // any alarm region in the frame
+  bool overlap = false;  // an alarm region overlaps the (dilated) ground truth
+  Confusion local;       // fuzzy pixel counts
+};
+
+struct SequenceOutcome {
+  std::string id;
+  bool smoke = false;                                               // has smoke in any frame
+  bool detected = false;                                            // a true-positive frame
+  std::optional<std::size_t> first_smoke_frame, first_alarm_frame;  // first alarm on the smoke
+  std::optional<double> time_to_detection_s;
+  std::optional<double> farthest_detected_m;
+  std::size_t misplaced_alarms = 0;  // smoke frames whose alarms all miss the smoke
+  std::vector<FrameOutcome> frames;
+};
+
+struct RunOutcome {
+  std::string method, variant;
+  Confusion global;
+  std::vector<SequenceOutcome> sequences;
+  // Per-image local measures, for the means and the observer quality graphs: cd over images with
+  // smoke, fa and MCC over all images.
+  std::vector<double> local_cd, local_fa, local_mcc;
+};
+
+struct RunOptions {
+  int truth_dilation_px = 5;  // an alarm touching the smoke within 5 px counts (issue #4)
+  // Where to write <method>-<variant>/<sequence>/frames.csv and the detection masks; none =
+  // nowhere.
+  std::optional<std::filesystem::path> report_dir;
+};
+
+using DetectorFactory = std::function<std::unique_ptr<detect::Detector>(const Dataset&)>;
+
+// Throws DatasetError when a frame or mask cannot be read or differs in size.
+RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::string& method,
+                          const std::string& variant, const DetectorFactory& make_detector,
+                          const RunOptions& options);
+
+// REPORT/summary.json, REPORT/tables.md (Table 1, Table 2, time to detection) and the observer
+// quality graphs REPORT/observer_{cd,fa,mcc}.png (gnuplot).
+void write_report(const std::vector<RunOutcome>& runs, const std::filesystem::path& report_dir);
+
+}  // namespace vigil::eval

@@ -1,0 +1,98 @@
+#include "vigil/eval/runner.hpp"
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace vigil::eval {
+
+RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::string& method,
+                          const std::string& variant, const DetectorFactory& make_detector,
+                          const RunOptions& options) {
+  RunOutcome run;
+  run.method = method;
+  run.variant = variant;
+  const cv::Mat kernel = cv::getStructuringElement(
+      cv::MORPH_ELLIPSE,
+      cv::Size(2 * options.truth_dilation_px + 1, 2 * options.truth_dilation_px + 1));
+  for (const Dataset& d : datasets) {
+    auto detector = make_detector(d);
+    SequenceOutcome seq;
+    seq.id = d.sequence_id;
+    std::optional<std::filesystem::path> out_dir;
+    std::ofstream csv;
+    if (options.report_dir) {
+      out_dir = *options.report_dir / (method + "-" + variant) / d.sequence_id;
+      std::filesystem::create_directories(*out_dir / "masks");
+      csv.open(*out_dir / "frames.csv");
+      csv << "frame,file,t_s,gt_smoke,alarm,overlap,tp,fp,tn,fn\n";
+    }
+    for (std::size_t k = 0; k < d.frames.size(); ++k) {
+      const FrameEntry& f = d.frames[k];
+      const cv::Mat image = cv::imread(d.path_of(f.image).string(), cv::IMREAD_COLOR);
+      if (image.empty())
+        throw DatasetError(d.manifest_path().string() + ": frame '" + f.image +
+                           "' cannot be decoded");
+      cv::Mat1b truth(image.size(), 0);
+      if (f.mask) {
+        truth = cv::imread(d.path_of(*f.mask).string(), cv::IMREAD_GRAYSCALE);
+        if (truth.size() != image.size())
+          throw DatasetError(d.manifest_path().string() + ": mask '" + *f.mask +
+                             "' differs in size from its frame");
+      }
+      const detect::FrameResult result = detector->process(image, f.t_s);
+      const cv::Mat1b detection = detect::alarm_mask(result, image.size());
+      FrameOutcome o;
+      o.frame = k;
+      o.t_s = f.t_s;
+      o.gt_smoke = f.smoke;
+      o.alarm = cv::countNonZero(detection) > 0;
+      if (f.smoke && o.alarm) {
+        if (!f.mask) {
+          o.overlap = true;  // no mask to place the smoke: any alarm counts
+        } else {
+          cv::Mat1b near_smoke;
+          cv::dilate(truth >= 128, near_smoke, kernel);
+          o.overlap = cv::countNonZero(near_smoke & detection) > 0;
+        }
+      }
+      o.local = local_confusion({truth.data, truth.total()}, {detection.data, detection.total()});
+      // Global measures, the image as the unit (§6).
+      if (f.smoke) {
+        (o.overlap ? run.global.tp : run.global.fn) += 1;
+        if (o.alarm && !o.overlap) ++seq.misplaced_alarms;
+      } else {
+        (o.alarm ? run.global.fp : run.global.tn) += 1;
+      }
+      if (f.smoke && !seq.first_smoke_frame) seq.first_smoke_frame = k;
+      if (o.overlap) {
+        seq.detected = true;
+        if (!seq.first_alarm_frame) seq.first_alarm_frame = k;
+        if (f.smoke_distance_m)
+          seq.farthest_detected_m =
+              std::max(seq.farthest_detected_m.value_or(0.0), *f.smoke_distance_m);
+      }
+      seq.smoke = seq.smoke || f.smoke;
+      const Measures local = measures_of(o.local);
+      if (o.local.tp + o.local.fn > 0) run.local_cd.push_back(local.cd);
+      run.local_fa.push_back(local.fa);
+      run.local_mcc.push_back(local.mcc);
+      if (out_dir) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06zu.png", k);
+        cv::imwrite((*out_dir / "masks" / name).string(), detection);
+        csv << k << "," << f.image << "," << f.t_s << "," << int(f.smoke) << "," << int(o.alarm)
+            << "," << int(o.overlap) << "," << o.local.tp << "," << o.local.fp << "," << o.local.tn
+            << "," << o.local.fn << "\n";
+      }
+      seq.frames.push_back(o);
+    }
+    if (seq.first_smoke_frame && seq.first_alarm_frame)
+      seq.time_to_detection_s =
+          d.frames[*seq.first_alarm_frame].t_s - d.frames[*seq.first_smoke_frame].t_s;
+    run.sequences.push_back(std::move(seq));
+  }
+  return run;
+}
+
+}  // namespace vigil::eval

@@ -1,0 +1,197 @@
+// The dataset format, import, and the evaluation runner with the frame-difference floor.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "test_support.hpp"
+#include "vigil/eval/runner.hpp"
+
+using namespace vigil::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+cv::Mat textured(int w, int h) {
+  cv::Mat3b m(h, w);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      m(y, x) = cv::Vec3b(uchar(60 + (x * 7 + y * 13) % 40), uchar(90 + (x * 3) % 30), 70);
+  return m;
+}
+
+// Six frames: nothing for three, then a bright blob that appears, grows, and stays the same.
+Dataset smoke_sequence(const fs::path& dir) {
+  Dataset d;
+  d.dir = dir;
+  d.sequence_id = "smoke";
+  fs::create_directories(dir / "frames");
+  fs::create_directories(dir / "masks");
+  const int radius[] = {0, 0, 0, 5, 9, 9};
+  for (int k = 0; k < 6; ++k) {
+    cv::Mat frame = textured(64, 48);
+    cv::Mat1b mask(48, 64, uchar(0));
+    if (radius[k]) {
+      cv::circle(frame, {32, 24}, radius[k], cv::Scalar(220, 220, 220), cv::FILLED);
+      cv::circle(mask, {32, 24}, radius[k], 255, cv::FILLED);
+    }
+    FrameEntry f;
+    f.image = "frames/" + std::to_string(k) + ".png";
+    f.t_s = k;
+    f.smoke = radius[k] > 0;
+    cv::imwrite((dir / f.image).string(), frame);
+    if (f.smoke) {
+      f.mask = "masks/" + std::to_string(k) + ".png";
+      cv::imwrite((dir / *f.mask).string(), mask);
+      f.smoke_distance_m = 500.0 * k - 500;  // 1000, 1500, 2000 m
+    }
+    d.frames.push_back(f);
+  }
+  write_manifest(d);
+  return d;
+}
+
+Dataset quiet_sequence(const fs::path& dir) {
+  Dataset d;
+  d.dir = dir;
+  d.sequence_id = "quiet";
+  fs::create_directories(dir / "frames");
+  for (int k = 0; k < 4; ++k) {
+    FrameEntry f;
+    f.image = "frames/" + std::to_string(k) + ".png";
+    f.t_s = k;
+    cv::imwrite((dir / f.image).string(), textured(64, 48));
+    d.frames.push_back(f);
+  }
+  write_manifest(d);
+  return d;
+}
+
+std::string error_of(const fs::path& dir, bool check_images = false) {
+  try {
+    load_dataset(dir, {check_images});
+  } catch (const DatasetError& e) {
+    return e.what();
+  }
+  FAIL("no error");
+  return {};
+}
+
+DetectorFactory floor_factory() {
+  return [](const Dataset&) { return std::make_unique<vigil::detect::FrameDifferenceFloor>(); };
+}
+
+}  // namespace
+
+TEST_CASE("a manifest round-trips", "[dataset]") {
+  vigil::test::TempDir dir;
+  const Dataset written = smoke_sequence(dir.path() / "s");
+  const Dataset read = load_dataset(dir.path() / "s", {true});
+  REQUIRE(read.frames.size() == 6);
+  CHECK(read.sequence_id == "smoke");
+  CHECK(read.frames[4].smoke);
+  CHECK(read.frames[4].mask.value() == "masks/4.png");
+  CHECK(read.frames[4].smoke_distance_m.value() == 1500.0);
+  CHECK_FALSE(read.frames[0].mask.has_value());
+  CHECK_FALSE(read.source.has_value());
+}
+
+TEST_CASE("bad manifests are rejected with the file and the reason", "[dataset]") {
+  vigil::test::TempDir dir;
+  const fs::path s = dir.path() / "s";
+  smoke_sequence(s);
+  const std::string manifest = (s / "manifest.json").string();
+  SECTION("a missing frame") {
+    fs::remove(s / "frames/2.png");
+    CHECK_THAT(error_of(s), Catch::Contains(manifest) &&
+                                Catch::Contains("frames[2]: image 'frames/2.png' is missing"));
+  }
+  SECTION("a mask of the wrong size") {
+    cv::imwrite((s / "masks/4.png").string(), cv::Mat1b(10, 10, uchar(0)));
+    CHECK_THAT(error_of(s, true),
+               Catch::Contains("frames[4]: mask 'masks/4.png' is 10x10, the image 64x48"));
+  }
+  SECTION("an unknown schema") {
+    auto j = nlohmann::json::parse(std::ifstream(manifest));
+    j["schema"] = 7;
+    std::ofstream(manifest) << j.dump();
+    CHECK_THAT(error_of(s), Catch::Contains(manifest) && Catch::Contains("unknown schema 7"));
+  }
+  SECTION("not JSON") {
+    std::ofstream(manifest) << "{ nope";
+    CHECK_THAT(error_of(s), Catch::Contains("not JSON"));
+  }
+}
+
+TEST_CASE("import a folder of frames and BMP masks where black marks smoke", "[dataset]") {
+  vigil::test::TempDir dir;
+  fs::create_directories(dir.path() / "in/frames");
+  fs::create_directories(dir.path() / "in/masks");
+  for (int k = 0; k < 3; ++k) {
+    cv::imwrite((dir.path() / ("in/frames/f" + std::to_string(k) + ".jpg")).string(),
+                textured(40, 30));
+    cv::Mat1b mask(30, 40, uchar(255));
+    if (k == 2) cv::rectangle(mask, cv::Rect(5, 5, 10, 8), 0, cv::FILLED);  // smoke in black
+    cv::imwrite((dir.path() / ("in/masks/f" + std::to_string(k) + ".bmp")).string(), mask);
+  }
+  ImportOptions o;
+  o.frames_dir = dir.path() / "in/frames";
+  o.masks_dir = dir.path() / "in/masks";
+  o.smoke_is_black = true;
+  o.fps = 2.0;
+  o.out_dir = dir.path() / "out";
+  import_dataset(o);
+  const Dataset d = load_dataset(dir.path() / "out", {true});
+  REQUIRE(d.frames.size() == 3);
+  CHECK(d.frames[1].t_s == 0.5);
+  CHECK_FALSE(d.frames[1].smoke);
+  CHECK(d.frames[2].smoke);
+  const cv::Mat1b mask = cv::imread(d.path_of(*d.frames[2].mask).string(), cv::IMREAD_GRAYSCALE);
+  CHECK(mask(9, 9) == 255);  // inverted: 255 = smoke
+  CHECK(mask(25, 35) == 0);
+  CHECK(cv::countNonZero(mask) == 80);
+}
+
+TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
+  vigil::test::TempDir dir;
+  const std::vector<Dataset> data = {smoke_sequence(dir.path() / "s"),
+                                     quiet_sequence(dir.path() / "q")};
+  RunOptions options;
+  options.report_dir = dir.path() / "report";
+  const RunOutcome run = run_evaluation(data, "floor", "standard", floor_factory(), options);
+  // Smoke appears (3) and grows (4): alarms on the smoke; it stands still (5): missed.
+  CHECK(run.global.tp == 2);
+  CHECK(run.global.fn == 1);
+  CHECK(run.global.fp == 0);
+  CHECK(run.global.tn == 3 + 4);
+  REQUIRE(run.sequences.size() == 2);
+  const auto& s = run.sequences[0];
+  CHECK(s.detected);
+  CHECK(s.first_smoke_frame.value() == 3);
+  CHECK(s.first_alarm_frame.value() == 3);
+  CHECK(s.time_to_detection_s.value() == 0.0);
+  CHECK(s.farthest_detected_m.value() == 1500.0);
+  CHECK_FALSE(run.sequences[1].smoke);
+  CHECK(run.local_cd.size() == 3);  // the images with smoke
+  CHECK(run.local_fa.size() == 10);
+  CHECK(fs::exists(dir.path() / "report/floor-standard/smoke/frames.csv"));
+  CHECK(fs::exists(dir.path() / "report/floor-standard/smoke/masks/000003.png"));
+
+  write_report({run}, dir.path() / "report");
+  const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "report/summary.json"));
+  CHECK(summary["schema"] == 1);
+  const auto& r = summary["runs"][0];
+  CHECK(r["global"]["tp"] == 2);
+  CHECK(r["global"]["cd"].get<double>() == Approx(2.0 / 3));
+  CHECK(r["sequences"]["with_smoke"] == 1);
+  CHECK(r["sequences"]["detected"] == 1);
+  CHECK(r["sequences"]["farthest_detected_m"] == 1500.0);
+  CHECK(r["per_sequence"][0]["time_to_detection_s"] == 0.0);
+  for (const char* png : {"observer_cd.png", "observer_fa.png", "observer_mcc.png"})
+    CHECK(fs::file_size(dir.path() / "report" / png) > 1000);
+  std::ifstream tables(dir.path() / "report/tables.md");
+  const std::string text((std::istreambuf_iterator<char>(tables)), {});
+  CHECK_THAT(text, Catch::Contains("| floor - standard | 1 | 0 | 1500 |"));
+}
