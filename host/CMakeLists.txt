@@ -11,11 +11,12 @@ add_library(vigil_host
   src/risk_fwi.cpp
   src/risk_layers_file.cpp
   src/risk_build.cpp
+  src/evaluate.cpp
 )
 target_include_directories(vigil_host PUBLIC include PRIVATE src)
 target_link_libraries(vigil_host
   PUBLIC vigil_maps vigil_maps_gdal
-  PRIVATE vigil_storage tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE vigil_storage vigil_eval tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_executable(vigil src/main.cpp)
 target_link_libraries(vigil PRIVATE vigil_host CLI11::CLI11)

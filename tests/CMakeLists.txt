@@ -47,3 +47,4 @@ vigil_test(test_eval
   eval/test_measures.cpp
   eval/test_dataset_runner.cpp)
 target_link_libraries(test_eval PRIVATE vigil_eval opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+add_dependencies(test_eval vigil)

@@ -99,6 +99,35 @@ int main(int argc, char** argv) {
       "update", "the twice-a-day refresh: new weather on the stored static index");
   add_risk_options(ru);
 
+  auto* dataset =
+      app.add_subcommand("dataset", "sequences with ground truth")->require_subcommand(1);
+  DatasetImportArgs import_args;
+  auto* di =
+      dataset->add_subcommand("import", "turn a folder of frames (and masks) into a dataset");
+  di->add_option("--frames", import_args.frames_dir, "folder of frames, in file-name order")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  di->add_option("--masks", import_args.masks_dir,
+                 "folder of masks, matched to frames by file stem")
+      ->check(CLI::ExistingDirectory);
+  di->add_option("--smoke-value", import_args.smoke_value,
+                 "which mask value marks smoke: black or white")
+      ->capture_default_str();
+  di->add_option("--fps", import_args.fps, "frames per second")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  di->add_option("--out", import_args.out_dir, "dataset directory to write")->required();
+
+  EvalArgs eval_args;
+  auto* ev =
+      app.add_subcommand("eval", "run detectors over datasets and report the paper's measures");
+  ev->add_option("--dataset", eval_args.dataset_dirs, "a sequence or a suite directory (repeat)")
+      ->required();
+  ev->add_option("--maps", eval_args.maps_db, "map store for the adaptive variants");
+  ev->add_option("--method", eval_args.method, "m1|m2|m3|all|floor")->capture_default_str();
+  ev->add_option("--variant", eval_args.variant, "standard|adaptive|both")->capture_default_str();
+  ev->add_option("--out", eval_args.out_dir, "report directory")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (generate->parsed()) return terrain_generate(gen, std::cout);
@@ -120,6 +149,8 @@ int main(int argc, char** argv) {
     }
     if (e->parsed()) return maps_export(exp, std::cout);
     if (f->parsed()) return risk_fwi(fwi, std::cout);
+    if (di->parsed()) return dataset_import(import_args, std::cout);
+    if (ev->parsed()) return evaluate(eval_args, std::cout);
     if (rb->parsed() || ru->parsed()) {
       risk_args.update = ru->parsed();
       return risk_build(risk_args, std::cout);

@@ -195,3 +195,33 @@ TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
   const std::string text((std::istreambuf_iterator<char>(tables)), {});
   CHECK_THAT(text, Catch::Contains("| floor - standard | 1 | 0 | 1500 |"));
 }
+
+TEST_CASE("vigil dataset import and vigil eval with the floor", "[eval][cli]") {
+  vigil::test::TempDir dir;
+  const Dataset s = smoke_sequence(dir.path() / "suite/s");
+  quiet_sequence(dir.path() / "suite/q");
+  const std::string vigil = VIGIL_BINARY;
+  const auto import = vigil::test::run_command(
+      vigil + " dataset import --frames " + (dir.path() / "suite/s/frames").string() + " --masks " +
+      (dir.path() / "suite/s/masks").string() + " --fps 1 --out " +
+      (dir.path() / "imported").string());
+  INFO(import.output);
+  REQUIRE(import.exit_code == 0);
+  CHECK_THAT(import.output, Catch::Contains("6 frames at 1 fps, 3 with smoke"));
+  const auto run = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method floor --variant standard --out " + (dir.path() / "r").string());
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("floor standard: cd 0.667 fa 0.000"));
+  CHECK(fs::exists(dir.path() / "r/summary.json"));
+  const auto m1 =
+      vigil::test::run_command(vigil + " eval --dataset " + (dir.path() / "suite").string() +
+                               " --method m1 --out " + (dir.path() / "r2").string());
+  CHECK(m1.exit_code != 0);
+  CHECK_THAT(m1.output, Catch::Contains("issue #5"));
+  const auto bad =
+      vigil::test::run_command(vigil + " eval --dataset " + (dir.path() / "nothing").string() +
+                               " --method floor --out " + (dir.path() / "r3").string());
+  CHECK(bad.exit_code != 0);
+}

@@ -58,4 +58,22 @@ struct RiskBuildArgs {
 };
 int risk_build(const RiskBuildArgs& args, std::ostream& out);
 
+struct DatasetImportArgs {
+  std::string frames_dir;
+  std::optional<std::string> masks_dir;
+  std::string smoke_value = "white";  // which mask value marks smoke: black or white
+  double fps = 1.0;
+  std::string out_dir;
+};
+int dataset_import(const DatasetImportArgs& args, std::ostream& out);
+
+struct EvalArgs {
+  std::vector<std::string> dataset_dirs;  // sequences, or suites of sequences (sub-directories)
+  std::optional<std::string> maps_db;
+  std::string method = "all";
+  std::string variant = "both";
+  std::string out_dir;
+};
+int evaluate(const EvalArgs& args, std::ostream& out);
+
 }  // namespace vigil::host
