@@ -42,6 +42,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 add_subdirectory(detect)
 add_subdirectory(maps)
 add_subdirectory(storage)
+add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(host)
 

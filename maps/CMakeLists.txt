@@ -8,6 +8,7 @@ add_library(vigil_maps
   src/terrain_model.cpp
   src/site_terrain.cpp
   src/preset_maps.cpp
+  src/noise.cpp
   src/synthetic_terrain.cpp
   src/fwi.cpp
   src/fire_risk.cpp

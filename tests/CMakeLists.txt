@@ -48,3 +48,6 @@ vigil_test(test_eval
   eval/test_dataset_runner.cpp)
 target_link_libraries(test_eval PRIVATE vigil_eval opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 add_dependencies(test_eval vigil)
+
+vigil_test(test_sim sim/test_scene.cpp)
+target_link_libraries(test_sim PRIVATE vigil_sim opencv_imgproc)

@@ -1,0 +1,138 @@
+// The scene simulator on a terrain built in memory: plumes where the camera model puts them,
+// hidden behind ridges, growing as specified; distractors without smoke; determinism.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "vigil/sim/scene.hpp"
+
+using namespace vigil;
+using sim::Distractor;
+
+namespace {
+
+// Flat ground at 0 m with a ridge of 200 m at 3 km north; the camera 50 m up, looking north.
+struct Fixture {
+  maps::SiteTerrain terrain;
+  maps::Camera camera;
+  maps::PresetMaps maps;
+  Fixture()
+      : terrain(make()),
+        camera(maps::Intrinsics{320, 180, 300, 300, 160, 90, {}}, {0.0, -1.0, 0.0},
+               maps::Vec3(0, 0, 50)),
+        maps(maps::build_preset_maps(camera, terrain, maps::CastOptions{})) {}
+  static maps::SiteTerrain make() {
+    maps::HeightField f(maps::GridSpec{-8000, -8000, 20, 801, 801}, 0.0f);
+    for (int r = 0; r < f.grid.rows; ++r)
+      for (int c = 0; c < f.grid.cols; ++c)
+        f.at(c, r) = float(std::max(0.0, 200.0 - 0.4 * std::abs(f.grid.north_of(r) - 3000.0)));
+    maps::EarthModel flat;
+    flat.curvature = false;
+    return maps::make_site_terrain(45.0, 15.0, std::move(f), flat, "analytic");
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+sim::PlumeSpec plume_at(double north_m) {
+  sim::PlumeSpec p;
+  p.north_m = north_m;
+  p.wind_east_m_s = 0.0;
+  p.growth_m2_s = 40.0;
+  return p;
+}
+
+int smoke_pixels(const sim::SimFrame& f) {
+  return cv::countNonZero(f.smoke_mask >= 128);
+}
+
+}  // namespace
+
+TEST_CASE("a plume appears where the camera model projects its source", "[sim]") {
+  const auto& fx = fixture();
+  sim::SceneSpec spec;
+  spec.plumes = {plume_at(2000)};
+  const sim::SceneRenderer renderer(fx.camera, fx.maps, fx.terrain, spec);
+  const sim::SimFrame f = renderer.render(30.0);
+  REQUIRE(f.smoke);
+  const auto source = renderer.project_source(spec.plumes[0]);
+  REQUIRE(source.has_value());
+  // The lowest rows of the mask sit on the source, within a pixel, column and row.
+  int lowest = -1;
+  for (int v = f.smoke_mask.rows - 1; v >= 0 && lowest < 0; --v)
+    if (cv::countNonZero(f.smoke_mask.row(v) >= 128)) lowest = v;
+  REQUIRE(lowest >= 0);
+  const cv::Moments m =
+      cv::moments(f.smoke_mask.rowRange(std::max(0, lowest - 2), lowest + 1) >= 128, true);
+  CHECK(m.m10 / m.m00 == Approx(source->x).margin(1.0));
+  CHECK(lowest == Approx(source->y).margin(1.5));
+  CHECK(f.smoke_distance_m.value() == Approx(std::hypot(2000.0, 50.0)).epsilon(1e-6));
+}
+
+TEST_CASE("a plume behind the ridge has an empty mask while it is hidden", "[sim]") {
+  const auto& fx = fixture();
+  sim::SceneSpec spec;
+  spec.plumes = {plume_at(6000)};
+  const sim::SceneRenderer renderer(fx.camera, fx.maps, fx.terrain, spec);
+  const sim::SimFrame early = renderer.render(20.0);  // a few tens of metres high: behind the ridge
+  CHECK_FALSE(early.smoke);
+  CHECK(cv::countNonZero(early.smoke_mask) == 0);
+  CHECK_FALSE(early.smoke_distance_m.has_value());
+  // Seen over the ridge once it has risen past the line of sight (about 380 m at 6 km).
+  spec.plumes[0].rise_m_s = 6.0;
+  const sim::SceneRenderer tall(fx.camera, fx.maps, fx.terrain, spec);
+  CHECK(tall.render(120.0).smoke);
+}
+
+TEST_CASE("the mask grows with the plume's frontal area", "[sim]") {
+  const auto& fx = fixture();
+  sim::SceneSpec spec;
+  spec.plumes = {plume_at(1500)};
+  const sim::SceneRenderer renderer(fx.camera, fx.maps, fx.terrain, spec);
+  CHECK(sim::SceneRenderer::frontal_area_m2(spec.plumes[0], 50.0, 1) ==
+        Approx(40.0 * 50).epsilon(1e-9));
+  const int a10 = smoke_pixels(renderer.render(10.0));
+  const int a30 = smoke_pixels(renderer.render(30.0));
+  const int a60 = smoke_pixels(renderer.render(60.0));
+  CHECK(a10 > 0);
+  CHECK(a30 > a10);
+  CHECK(a60 > a30);
+  CHECK(double(a60) / a30 > 1.4);  // area doubles; overlap of puffs takes some of it
+}
+
+TEST_CASE("a distractor-only scene has no smoke pixel", "[sim]") {
+  const auto& fx = fixture();
+  sim::SceneSpec spec;
+  spec.distractors = {
+      Distractor::clouds,        Distractor::cloud_shadows,     Distractor::vegetation_sway,
+      Distractor::water_glitter, Distractor::illumination_ramp, Distractor::auto_exposure,
+      Distractor::mast_shake};
+  const sim::SceneRenderer renderer(fx.camera, fx.maps, fx.terrain, spec);
+  for (double t : {0.0, 7.0, 33.0}) {
+    const auto f = renderer.render(t);
+    CHECK_FALSE(f.smoke);
+    CHECK(cv::countNonZero(f.smoke_mask) == 0);
+  }
+  // But the scene changes: the distractors move.
+  cv::Mat diff;
+  cv::absdiff(renderer.render(0.0).image, renderer.render(33.0).image, diff);
+  CHECK(cv::sum(diff)[0] > 1000.0);
+}
+
+TEST_CASE("same seed, same bytes; another seed, other bytes", "[sim]") {
+  const auto& fx = fixture();
+  sim::SceneSpec spec;
+  spec.plumes = {plume_at(2000)};
+  spec.distractors = {Distractor::clouds, Distractor::mast_shake};
+  const sim::SceneRenderer a(fx.camera, fx.maps, fx.terrain, spec),
+      b(fx.camera, fx.maps, fx.terrain, spec);
+  const auto fa = a.render(12.0), fb = b.render(12.0);
+  CHECK(cv::countNonZero(cv::Mat(fa.image != fb.image).reshape(1)) == 0);
+  CHECK(cv::countNonZero(fa.smoke_mask != fb.smoke_mask) == 0);
+  spec.seed = 2;
+  const sim::SceneRenderer c(fx.camera, fx.maps, fx.terrain, spec);
+  CHECK(cv::countNonZero(cv::Mat(c.render(12.0).image != fa.image).reshape(1)) > 0);
+}
