@@ -4,6 +4,7 @@ add_library(vigil_host
   src/toml_reader.cpp
   src/progress_bar.cpp
   src/terrain_generate.cpp
+  src/site_setup.cpp
   src/maps_build.cpp
   src/maps_query.cpp
   src/maps_export.cpp
@@ -12,11 +13,12 @@ add_library(vigil_host
   src/risk_layers_file.cpp
   src/risk_build.cpp
   src/evaluate.cpp
+  src/simulate.cpp
 )
 target_include_directories(vigil_host PUBLIC include PRIVATE src)
 target_link_libraries(vigil_host
   PUBLIC vigil_maps vigil_maps_gdal
-  PRIVATE vigil_storage vigil_eval tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE vigil_storage vigil_eval vigil_sim opencv_imgcodecs tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_executable(vigil src/main.cpp)
 target_link_libraries(vigil PRIVATE vigil_host CLI11::CLI11)

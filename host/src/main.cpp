@@ -128,6 +128,17 @@ int main(int argc, char** argv) {
   ev->add_option("--variant", eval_args.variant, "standard|adaptive|both")->capture_default_str();
   ev->add_option("--out", eval_args.out_dir, "report directory")->required();
 
+  SimArgs sim_args;
+  auto* sm =
+      app.add_subcommand("sim", "render a scenario of a preset as a dataset with ground truth");
+  sm->add_option("--site", sim_args.site_path, "site file")->required()->check(CLI::ExistingFile);
+  sm->add_option("--dem", sim_args.dem_paths, "DEM raster (repeat for tiles)")->required();
+  sm->add_option("--scenario", sim_args.scenario_path, "scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sm->add_option("--out", sim_args.out_dir, "dataset directory to write")->required();
+  sm->add_option("--maps", sim_args.maps_db, "map store to reference from the manifest");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (generate->parsed()) return terrain_generate(gen, std::cout);
@@ -150,6 +161,7 @@ int main(int argc, char** argv) {
     if (e->parsed()) return maps_export(exp, std::cout);
     if (f->parsed()) return risk_fwi(fwi, std::cout);
     if (di->parsed()) return dataset_import(import_args, std::cout);
+    if (sm->parsed()) return simulate(sim_args, std::cout);
     if (ev->parsed()) return evaluate(eval_args, std::cout);
     if (rb->parsed() || ru->parsed()) {
       risk_args.update = ru->parsed();

@@ -5,6 +5,7 @@
 
 #include "clock.hpp"
 #include "progress_bar.hpp"
+#include "site_setup.hpp"
 #include "vigil/host/commands.hpp"
 #include "vigil/host/site_file.hpp"
 #include "vigil/maps/dem_loader.hpp"
@@ -14,10 +15,6 @@
 
 namespace vigil::host {
 namespace {
-
-// A camera standing less than this below the DEM surface at its own site is taken as a DEM
-// resolution effect (a summit smoothed by the grid) and accepted.
-constexpr double kUndergroundToleranceM = 0.5;
 
 // Everything that determines a preset's geometry layers, hashed: same hash, same maps.
 std::string calibration_hash(const SiteConfig& site, double ground_m, const maps::Intrinsics& k,
@@ -70,28 +67,9 @@ int maps_build(const MapsBuildArgs& args, std::ostream& out) {
       throw ConfigError(args.site_path + ": no preset '" + *args.preset_id + "' in the site file");
   }
   const auto water = args.water_path ? args.water_path : site.water_raster;
-
-  const auto dem_at_site = maps::sample_dem_height(args.dem_paths, site.lat_deg, site.lon_deg);
-  maps::TerrainLoadOptions load;
-  load.max_range_m = site.max_range_m;
-  load.earth.refraction_k = site.refraction_k;
-  load.grid_spacing_m = site.grid_spacing_m;
-  load.water_raster = water;
-  const auto t0 = std::chrono::steady_clock::now();
-  const maps::SiteTerrain terrain =
-      maps::load_site_terrain(args.dem_paths, site.lat_deg, site.lon_deg, load);
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double ground_m = site.ground_elevation_m.value_or(*dem_at_site);
-  const double camera_z = ground_m + site.mast_height_m;
-  const double surface_m = terrain.model.raw().bilinear(0.0, 0.0);
-  if (camera_z < surface_m - kUndergroundToleranceM) {
-    std::ostringstream s;
-    s << site.path << ": the camera (ground_elevation_m " << ground_m << " + mast_height_m "
-      << site.mast_height_m << " = " << camera_z << " m) is below the DEM surface at the site ("
-      << surface_m << " m)";
-    throw ConfigError(s.str());
-  }
+  const LoadedSite loaded = load_site(site, args.dem_paths, args.water_path);
+  const maps::SiteTerrain& terrain = loaded.terrain;
+  const double ground_m = loaded.ground_m, camera_z = loaded.camera_z_m, load_s = loaded.load_s;
   const auto& g = terrain.model.raw().grid;
   out << "site " << site.id << ": terrain " << g.cols << " x " << g.rows << " posts at "
       << std::fixed << std::setprecision(1) << g.spacing_m << " m from " << terrain.dem_source

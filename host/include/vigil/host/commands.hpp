@@ -76,4 +76,13 @@ struct EvalArgs {
 };
 int evaluate(const EvalArgs& args, std::ostream& out);
 
+struct SimArgs {
+  std::string site_path;
+  std::vector<std::string> dem_paths;
+  std::string scenario_path;
+  std::string out_dir;
+  std::optional<std::string> maps_db;  // recorded in the manifest for `vigil eval`
+};
+int simulate(const SimArgs& args, std::ostream& out);
+
 }  // namespace vigil::host
