@@ -14,11 +14,12 @@ add_library(vigil_host
   src/risk_build.cpp
   src/evaluate.cpp
   src/simulate.cpp
+  src/sim_suite.cpp
 )
 target_include_directories(vigil_host PUBLIC include PRIVATE src)
 target_link_libraries(vigil_host
   PUBLIC vigil_maps vigil_maps_gdal
-  PRIVATE vigil_storage vigil_eval vigil_sim opencv_imgcodecs tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE vigil_storage vigil_eval vigil_sim opencv_imgcodecs OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_executable(vigil src/main.cpp)
 target_link_libraries(vigil PRIVATE vigil_host CLI11::CLI11)

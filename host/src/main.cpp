@@ -131,13 +131,28 @@ int main(int argc, char** argv) {
   SimArgs sim_args;
   auto* sm =
       app.add_subcommand("sim", "render a scenario of a preset as a dataset with ground truth");
-  sm->add_option("--site", sim_args.site_path, "site file")->required()->check(CLI::ExistingFile);
-  sm->add_option("--dem", sim_args.dem_paths, "DEM raster (repeat for tiles)")->required();
-  sm->add_option("--scenario", sim_args.scenario_path, "scenario file (TOML)")
-      ->required()
+  // Required unless `sim suite` runs (checked below: CLI11 would demand them of the suite too).
+  sm->add_option("--site", sim_args.site_path, "site file (required)")->check(CLI::ExistingFile);
+  sm->add_option("--dem", sim_args.dem_paths, "DEM raster, repeat for tiles (required)");
+  sm->add_option("--scenario", sim_args.scenario_path, "scenario file, TOML (required)")
       ->check(CLI::ExistingFile);
-  sm->add_option("--out", sim_args.out_dir, "dataset directory to write")->required();
+  sm->add_option("--out", sim_args.out_dir, "dataset directory to write (required)");
   sm->add_option("--maps", sim_args.maps_db, "map store to reference from the manifest");
+
+  SimSuiteArgs suite_args;
+  auto* ss =
+      sm->add_subcommand("suite", "the standard evaluation suite: terrain, maps and ~23 sequences");
+  ss->add_option("--out", suite_args.out_dir, "suite directory")->required();
+  ss->add_option("--seed", suite_args.seed, "another seed gives another suite of the same shape")
+      ->capture_default_str();
+  ss->add_option("--sequences", suite_args.sequences, "sequences in all")->capture_default_str();
+  ss->add_option("--smoke-sequences", suite_args.smoke_sequences, "of which with smoke")
+      ->capture_default_str();
+  ss->add_option("--frames", suite_args.frames, "frames per sequence (1 fps)")
+      ->capture_default_str();
+  ss->add_option("--terrain-size", suite_args.terrain_size_posts, "terrain posts per side")
+      ->capture_default_str();
+  sm->require_subcommand(0, 1);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -161,7 +176,16 @@ int main(int argc, char** argv) {
     if (e->parsed()) return maps_export(exp, std::cout);
     if (f->parsed()) return risk_fwi(fwi, std::cout);
     if (di->parsed()) return dataset_import(import_args, std::cout);
-    if (sm->parsed()) return simulate(sim_args, std::cout);
+    if (ss->parsed()) return sim_suite(suite_args, std::cout);
+    if (sm->parsed()) {
+      if (sim_args.site_path.empty() || sim_args.dem_paths.empty() ||
+          sim_args.scenario_path.empty() || sim_args.out_dir.empty()) {
+        std::cerr << "vigil: error: sim needs --site, --dem, --scenario and --out (or: vigil sim "
+                     "suite --out DIR)\n";
+        return 2;
+      }
+      return simulate(sim_args, std::cout);
+    }
     if (ev->parsed()) return evaluate(eval_args, std::cout);
     if (rb->parsed() || ru->parsed()) {
       risk_args.update = ru->parsed();

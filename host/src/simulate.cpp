@@ -5,6 +5,7 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sequence_writer.hpp"
 #include "site_setup.hpp"
 #include "toml_reader.hpp"
 #include "vigil/eval/dataset.hpp"
@@ -106,6 +107,38 @@ Scenario parse_scenario(const std::string& path) {
 
 }  // namespace
 
+int write_sequence(const sim::SceneRenderer& renderer, const SequenceToWrite& seq,
+                   const std::filesystem::path& dir) {
+  eval::Dataset d;
+  d.dir = dir;
+  d.sequence_id = seq.id;
+  d.fps = seq.fps;
+  d.source = seq.source;
+  fs::create_directories(d.dir / "frames");
+  fs::create_directories(d.dir / "masks");
+  const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, seq.jpeg_quality};
+  int smoke_frames = 0;
+  for (int k = 0; k < seq.frames; ++k) {
+    const double t = k / seq.fps;
+    const sim::SimFrame f = renderer.render(t);
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d", k);
+    eval::FrameEntry e;
+    e.image = std::string("frames/") + name + ".jpg";
+    e.t_s = t;
+    e.smoke = f.smoke;
+    e.mask = std::string("masks/") + name + ".png";
+    e.smoke_distance_m = f.smoke_distance_m;
+    if (!cv::imwrite((d.dir / e.image).string(), f.image, jpeg) ||
+        !cv::imwrite((d.dir / *e.mask).string(), f.smoke_mask))
+      throw ConfigError((d.dir / e.image).string() + ": cannot write");
+    smoke_frames += f.smoke;
+    d.frames.push_back(e);
+  }
+  eval::write_manifest(d);
+  return smoke_frames;
+}
+
 int simulate(const SimArgs& args, std::ostream& out) {
   Scenario scenario = parse_scenario(args.scenario_path);
   LoadedSite site = load_site(parse_site_file(args.site_path), args.dem_paths, std::nullopt);
@@ -139,43 +172,19 @@ int simulate(const SimArgs& args, std::ostream& out) {
   const maps::PresetMaps maps = maps::build_preset_maps(camera, site.terrain, cast);
   const sim::SceneRenderer renderer(camera, maps, site.terrain, scenario.scene);
 
-  eval::Dataset d;
-  d.dir = args.out_dir;
-  d.sequence_id = scenario.id;
-  d.fps = scenario.fps;
-  d.source = eval::SequenceSource{site.config.id, scenario.camera, scenario.preset, std::nullopt};
+  eval::SequenceSource source{site.config.id, scenario.camera, scenario.preset, std::nullopt};
   if (args.maps_db)
-    d.source->maps_db =
-        fs::relative(fs::absolute(*args.maps_db), fs::absolute(args.out_dir)).string();
-  fs::create_directories(d.dir / "frames");
-  fs::create_directories(d.dir / "masks");
-  const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, scenario.jpeg_quality};
+    source.maps_db = fs::relative(fs::absolute(*args.maps_db), fs::absolute(args.out_dir)).string();
   const auto t0 = std::chrono::steady_clock::now();
-  int smoke_frames = 0;
-  for (int k = 0; k < scenario.frames; ++k) {
-    const double t = k / scenario.fps;
-    const sim::SimFrame f = renderer.render(t);
-    char name[32];
-    std::snprintf(name, sizeof name, "%06d", k);
-    eval::FrameEntry e;
-    e.image = std::string("frames/") + name + ".jpg";
-    e.t_s = t;
-    e.smoke = f.smoke;
-    e.mask = std::string("masks/") + name + ".png";
-    e.smoke_distance_m = f.smoke_distance_m;
-    if (!cv::imwrite((d.dir / e.image).string(), f.image, jpeg) ||
-        !cv::imwrite((d.dir / *e.mask).string(), f.smoke_mask))
-      throw ConfigError((d.dir / e.image).string() + ": cannot write");
-    smoke_frames += f.smoke;
-    d.frames.push_back(e);
-  }
+  const int smoke_frames = write_sequence(
+      renderer, {scenario.id, scenario.frames, scenario.fps, scenario.jpeg_quality, source},
+      args.out_dir);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  eval::write_manifest(d);
   out << "sequence " << scenario.id << ": " << scenario.frames << " frames (" << smoke_frames
       << " with smoke) in " << std::fixed << std::setprecision(2) << seconds << " s ("
       << std::setprecision(1) << scenario.frames / std::max(seconds, 1e-9) << " frames/s) -> "
-      << d.manifest_path().string() << "\n";
+      << (fs::path(args.out_dir) / "manifest.json").string() << "\n";
   return 0;
 }
 

@@ -85,4 +85,14 @@ struct SimArgs {
 };
 int simulate(const SimArgs& args, std::ostream& out);
 
+struct SimSuiteArgs {
+  std::string out_dir;
+  std::uint64_t seed = 1;
+  int sequences = 23;        // shaped like the paper's database (§6): 23 sequences,
+  int smoke_sequences = 16;  // 16 with smoke,
+  int frames = 130;          // about 3000 frames at 1 fps
+  int terrain_size_posts = 2000;
+};
+int sim_suite(const SimSuiteArgs& args, std::ostream& out);
+
 }  // namespace vigil::host

@@ -1,0 +1,161 @@
+// vigil sim suite: a standard evaluation suite shaped like the paper's database (§6): terrain,
+// maps, and sequences with smoke from 1 km to beyond 10 km and false-alarm phenomena.
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "sequence_writer.hpp"
+#include "site_setup.hpp"
+#include "vigil/host/commands.hpp"
+#include "vigil/maps/noise.hpp"
+#include "vigil/storage/map_store.hpp"
+#include "vigil/storage/preset_layers.hpp"
+
+namespace vigil::host {
+namespace {
+
+namespace fs = std::filesystem;
+using sim::Distractor;
+
+// Distance bands of the plume sources (m): near to beyond 10 km, as in Table 1 of the paper.
+constexpr double kBands[][2] = {{1000, 2000}, {2000, 3500},  {3500, 5000},
+                                {5000, 7000}, {7000, 10000}, {10000, 14000}};
+const Distractor kAll[] = {
+    Distractor::clouds,        Distractor::cloud_shadows,     Distractor::vegetation_sway,
+    Distractor::water_glitter, Distractor::illumination_ramp, Distractor::auto_exposure,
+    Distractor::mast_shake};
+
+struct Planned {
+  std::string id, preset;
+  sim::SceneSpec scene;
+};
+
+// A ground pixel of the preset within the distance band, well inside the image (the plume rises
+// from it); nullopt when the view has none.
+std::optional<std::size_t> pick_source(const maps::PresetMaps& m, double lo, double hi,
+                                       std::uint64_t seed) {
+  for (std::uint64_t attempt = 0; attempt < 200000; ++attempt) {
+    const int u = int(maps::uniform(seed, 2 * attempt) * m.width_px);
+    const int v = int(maps::uniform(seed, 2 * attempt + 1) * m.height_px);
+    if (u < m.width_px / 10 || u > m.width_px * 9 / 10 || v < m.height_px / 5) continue;
+    const std::size_t i = m.index(u, v);
+    if (m.pixel_class[i] == maps::PixelClass::terrain && m.distance_m[i] >= lo &&
+        m.distance_m[i] < hi)
+      return i;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
+  const fs::path dir = args.out_dir;
+  const std::string dem = (dir / "terrain" / "terrain.tif").string();
+  const std::string site_file = (dir / "terrain" / "terrain.site.toml").string();
+  const std::string db = (dir / "maps.db").string();
+  std::error_code ignored;
+  for (const char* suffix : {"", "-wal", "-shm"})
+    fs::remove(db + suffix, ignored);
+  std::ostringstream quiet;
+  terrain_generate({dem, args.seed, args.terrain_size_posts, 30.0}, quiet);
+  MapsBuildArgs build;
+  build.site_path = site_file;
+  build.dem_paths = {dem};
+  build.db_path = db;
+  build.progress = false;
+  maps_build(build, quiet);
+
+  const LoadedSite site = load_site(parse_site_file(site_file), {dem}, std::nullopt);
+  const auto& camera_config = site.config.cameras.front();
+  auto store = storage::MapStore::open_read_only(db);
+  std::vector<maps::PresetMaps> preset_maps;
+  std::vector<maps::Camera> cameras;
+  for (const auto& p : camera_config.presets) {
+    preset_maps.push_back(storage::preset_maps_from_layers(
+        store.read_layers(camera_config.id, p.id, storage::kGeometryKind)));
+    cameras.emplace_back(camera_config.intrinsics_for(p), p.orientation,
+                         maps::Vec3(0, 0, site.camera_z_m));
+  }
+
+  std::vector<Planned> plan;
+  for (int s = 0; s < args.sequences; ++s) {
+    const std::uint64_t seed = maps::mix(args.seed * 1000003 + std::uint64_t(s));
+    const std::size_t preset = std::size_t(s) % camera_config.presets.size();
+    const bool smoke = s < args.smoke_sequences;
+    Planned p;
+    char id[32];
+    std::snprintf(id, sizeof id, "%s%02d", smoke ? "smoke" : "clear", s);
+    p.id = id;
+    p.preset = camera_config.presets[preset].id;
+    auto& scene = p.scene;
+    scene.seed = seed;
+    scene.visibility_m = 15000 + 25000 * maps::uniform(seed, 1);
+    scene.sun_azimuth_deg = 120 + 140 * maps::uniform(seed, 2);
+    scene.sun_elevation_deg = 15 + 35 * maps::uniform(seed, 3);
+    const int distractors =
+        smoke ? int(3 * maps::uniform(seed, 4)) : 3 + int(2 * maps::uniform(seed, 4));
+    for (int k = 0; k < distractors; ++k) {
+      const Distractor d = kAll[std::size_t(7 * maps::uniform(seed, 10 + std::uint64_t(k)))];
+      if (std::find(scene.distractors.begin(), scene.distractors.end(), d) ==
+          scene.distractors.end())
+        scene.distractors.push_back(d);
+    }
+    if (smoke) {
+      const auto& band = kBands[std::size_t(s) % std::size(kBands)];
+      const auto pixel = pick_source(preset_maps[preset], band[0], band[1], seed);
+      if (!pixel) continue;  // the view has no ground there: leave the sequence out
+      const auto en = site.terrain.frame.forward(preset_maps[preset].lat_deg[*pixel],
+                                                 preset_maps[preset].lon_deg[*pixel]);
+      sim::PlumeSpec plume;
+      plume.east_m = en.x();
+      plume.north_m = en.y();
+      plume.start_s = 10 + 30 * maps::uniform(seed, 5);
+      // Our choice, after ALGORITHMS.md E.1: 8-30 m^2/s with heavy-tailed bursts around it.
+      plume.growth_m2_s = 8 + 22 * maps::uniform(seed, 6);
+      plume.burst_sigma_m2_s = 15;
+      plume.rise_m_s = 1.0 + 1.5 * maps::uniform(seed, 7);
+      const double wind = 4 * maps::uniform(seed, 8), heading = 2 * M_PI * maps::uniform(seed, 9);
+      plume.wind_east_m_s = wind * std::sin(heading);
+      plume.wind_north_m_s = wind * std::cos(heading);
+      plume.opacity = 0.35 + 0.3 * maps::uniform(seed, 11);
+      scene.plumes.push_back(plume);
+    }
+    plan.push_back(std::move(p));
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> smoke_frames(plan.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const std::size_t preset =
+        std::size_t(std::find_if(camera_config.presets.begin(), camera_config.presets.end(),
+                                 [&](const auto& p) { return p.id == plan[k].preset; }) -
+                    camera_config.presets.begin());
+    const sim::SceneRenderer renderer(cameras[preset], preset_maps[preset], site.terrain,
+                                      plan[k].scene);
+    smoke_frames[k] =
+        write_sequence(renderer,
+                       {plan[k].id,
+                        args.frames,
+                        1.0,
+                        80,
+                        {site.config.id, camera_config.id, plan[k].preset, "../maps.db"}},
+                       dir / plan[k].id);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  int total_smoke = 0, with_smoke = 0;
+  for (int f : smoke_frames) {
+    total_smoke += f;
+    with_smoke += f > 0;
+  }
+  const int frames = int(plan.size()) * args.frames;
+  out << "suite " << dir.string() << " (seed " << args.seed << "): " << plan.size()
+      << " sequences (" << with_smoke << " with smoke), " << frames << " frames (" << total_smoke
+      << " with smoke), rendered in " << std::fixed << std::setprecision(1) << seconds << " s ("
+      << frames / std::max(seconds, 1e-9) << " frames/s); maps " << db << "\n";
+  return 0;
+}
+
+}  // namespace vigil::host
