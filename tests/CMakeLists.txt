@@ -49,5 +49,6 @@ vigil_test(test_eval
 target_link_libraries(test_eval PRIVATE vigil_eval opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 add_dependencies(test_eval vigil)
 
-vigil_test(test_sim sim/test_scene.cpp)
-target_link_libraries(test_sim PRIVATE vigil_sim opencv_imgproc)
+vigil_test(test_sim sim/test_scene.cpp sim/test_suite_cli.cpp)
+target_link_libraries(test_sim PRIVATE vigil_sim opencv_imgproc nlohmann_json::nlohmann_json)
+add_dependencies(test_sim vigil)

@@ -103,8 +103,12 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
     }
     if (smoke) {
       const auto& band = kBands[std::size_t(s) % std::size(kBands)];
-      const auto pixel = pick_source(preset_maps[preset], band[0], band[1], seed);
-      if (!pixel) continue;  // the view has no ground there: leave the sequence out
+      // Where the view has no ground in the band (small terrains), widen it rather than lose the
+      // sequence: the suite keeps its shape.
+      std::optional<std::size_t> pixel;
+      for (double widen = 1.0; !pixel && widen < 64.0; widen *= 2.0)
+        pixel = pick_source(preset_maps[preset], band[0] / widen, band[1] * widen, seed);
+      if (!pixel) throw ConfigError("preset " + p.preset + " sees no terrain for a plume");
       const auto en = site.terrain.frame.forward(preset_maps[preset].lat_deg[*pixel],
                                                  preset_maps[preset].lon_deg[*pixel]);
       sim::PlumeSpec plume;

@@ -1,0 +1,85 @@
+// vigil sim and vigil sim suite end to end: scenario errors, the suite's shape, determinism.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using vigil::test::run_command;
+
+namespace {
+const std::string kVigil = VIGIL_BINARY;
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+}  // namespace
+
+TEST_CASE("a small suite has the requested shape, and its seed decides its bytes", "[sim][cli]") {
+  vigil::test::TempDir dir;
+  const std::string args = " --sequences 3 --smoke-sequences 2 --frames 45 --terrain-size 500";
+  auto suite = run_command(kVigil + " sim suite --out " + dir.file("a") + args + " --seed 4");
+  INFO(suite.output);
+  REQUIRE(suite.exit_code == 0);
+  int sequences = 0, with_smoke = 0, frames_with_smoke_in_clear = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path() / "a")) {
+    if (!fs::exists(entry.path() / "manifest.json")) continue;
+    ++sequences;
+    const auto m = nlohmann::json::parse(std::ifstream(entry.path() / "manifest.json"));
+    CHECK(m["schema"] == 1);
+    CHECK(m["source"]["maps"] == "../maps.db");
+    CHECK(m["frames"].size() == 45);
+    int smoke = 0;
+    for (const auto& f : m["frames"])
+      smoke += f["smoke"].get<bool>();
+    const bool clear = m["sequence"].get<std::string>().rfind("clear", 0) == 0;
+    if (clear)
+      frames_with_smoke_in_clear += smoke;
+    else
+      with_smoke += smoke > 0;
+  }
+  CHECK(sequences == 3);
+  CHECK(with_smoke == 2);
+  CHECK(frames_with_smoke_in_clear == 0);
+  CHECK(fs::exists(dir.path() / "a/maps.db"));
+
+  REQUIRE(
+      run_command(kVigil + " sim suite --out " + dir.file("b") + args + " --seed 4").exit_code ==
+      0);
+  REQUIRE(
+      run_command(kVigil + " sim suite --out " + dir.file("c") + args + " --seed 5").exit_code ==
+      0);
+  const fs::path frame = "smoke00/frames/000040.jpg";
+  CHECK(read_bytes(dir.path() / "a" / frame) == read_bytes(dir.path() / "b" / frame));
+  CHECK(read_bytes(dir.path() / "a" / frame) != read_bytes(dir.path() / "c" / frame));
+}
+
+TEST_CASE("bad scenarios name the file, the line and the problem", "[sim][cli]") {
+  vigil::test::TempDir dir;
+  REQUIRE(
+      run_command(kVigil + " terrain generate --size 300 --out " + dir.file("t.tif")).exit_code ==
+      0);
+  auto sim = [&](const std::string& scenario) {
+    std::ofstream(dir.file("s.toml")) << scenario;
+    return run_command(kVigil + " sim --site " + dir.file("t.site.toml") + " --dem " +
+                       dir.file("t.tif") + " --scenario " + dir.file("s.toml") + " --out " +
+                       dir.file("out"));
+  };
+  const std::string head =
+      "[sequence]\nid = \"x\"\ncamera = \"cam0\"\npreset = \"p01\"\nframes = 3\n";
+  CHECK_THAT(sim(head + "distractors = [\"fog\"]\n").output,
+             Catch::Contains("s.toml:6:") && Catch::Contains("unknown distractor"));
+  CHECK_THAT(sim(head + "[[plumes]]\nstart_s = 3\n").output,
+             Catch::Contains("lat_deg + lon_deg or bearing_deg + distance_m"));
+  CHECK_THAT(
+      sim("[sequence]\nid = \"x\"\ncamera = \"cam9\"\npreset = \"p01\"\nframes = 3\n").output,
+      Catch::Contains("camera 'cam9' preset 'p01' is not in"));
+  const auto ok = sim(head + "[[plumes]]\nbearing_deg = 0\ndistance_m = 3000\n");
+  INFO(ok.output);
+  CHECK(ok.exit_code == 0);
+  CHECK(fs::exists(dir.path() / "out/masks/000002.png"));
+  CHECK(run_command(kVigil + " sim --out " + dir.file("x")).exit_code != 0);
+}
