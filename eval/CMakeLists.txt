@@ -3,4 +3,4 @@ add_library(vigil_eval src/measures.cpp src/dataset.cpp src/runner.cpp src/repor
 target_include_directories(vigil_eval PUBLIC include)
 target_link_libraries(vigil_eval
   PUBLIC vigil_detect
-  PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

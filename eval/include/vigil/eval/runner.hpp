@@ -41,6 +41,9 @@ struct RunOutcome {
   // Per-image local measures, for the means and the observer quality graphs: cd over images with
   // smoke, fa and MCC over all images.
   std::vector<double> local_cd, local_fa, local_mcc;
+  // Wall time in the detector and in all (reading, scoring, writing included), seconds.
+  double detector_s = 0, total_s = 0;
+  std::size_t frames = 0;
 };
 
 struct RunOptions {
