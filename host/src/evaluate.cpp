@@ -90,10 +90,10 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
       const auto& r = runs.back();
       const double frames = double(std::max<std::size_t>(r.frames, 1));
       out << std::fixed << std::setprecision(3) << method << " " << variant << ": cd " << m.cd
-          << " fa " << m.fa << " mcc " << m.mcc << "; " << r.frames << " frames, detector "
-          << std::setprecision(1) << 1000 * r.detector_s / frames
-          << " ms/frame, evaluation overhead " << 1000 * (r.total_s - r.detector_s) / frames
-          << " ms/frame\n";
+          << " fa " << m.fa << " mcc " << m.mcc << "; " << r.frames << " frames in "
+          << std::setprecision(1) << r.total_s << " s wall (" << 1000 * r.total_s / frames
+          << " ms/frame, sequences in parallel), detector " << 1000 * r.detector_s / frames
+          << " ms/frame of thread time\n";
     }
   eval::write_report(runs, args.out_dir);
   out << "report: " << (fs::path(args.out_dir) / "tables.md").string()
