@@ -118,7 +118,7 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
       // Our choice, after ALGORITHMS.md E.1: 8-30 m^2/s with heavy-tailed bursts around it.
       plume.growth_m2_s = 8 + 22 * maps::uniform(seed, 6);
       plume.burst_sigma_m2_s = 15;
-      plume.rise_m_s = 1.0 + 1.5 * maps::uniform(seed, 7);
+      plume.rise_m_s = 0.5 + 1.0 * maps::uniform(seed, 7);
       const double wind = 4 * maps::uniform(seed, 8), heading = 2 * M_PI * maps::uniform(seed, 9);
       plume.wind_east_m_s = wind * std::sin(heading);
       plume.wind_north_m_s = wind * std::cos(heading);

@@ -23,6 +23,7 @@ const cv::Vec3f kRock(120, 125, 130);
 const cv::Vec3f kSmoke(215, 205, 200);  // bluish white (ALGORITHMS.md E.1)
 const cv::Vec3f kCloud(240, 236, 235);
 constexpr double kVisibleOpacity = 0.05;  // membership 1 from this opacity on (E.1)
+constexpr double kRiseTimeS = 60.0;  // our choice: an incipient plume stops rising after ~1 min
 
 double smoothstep(double a, double b, double x) {
   const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
@@ -196,8 +197,10 @@ SimFrame SceneRenderer::render(double t) const {
       const double a = age - j;
       const double radius = base * std::sqrt(a + 1.0);
       const double jitter_e = 3.0 * maps::value_noise(seed + 17 + k, j * 0.37, t * 0.3);
-      const Vec3 centre = source + Vec3(p.wind_east_m_s * a + jitter_e, p.wind_north_m_s * a,
-                                        p.rise_m_s * a + radius);
+      // Buoyant rise slows as the puff mixes with the air: it levels off after about a minute.
+      const double rise = p.rise_m_s * kRiseTimeS * (1.0 - std::exp(-a / kRiseTimeS));
+      const Vec3 centre =
+          source + Vec3(p.wind_east_m_s * a + jitter_e, p.wind_north_m_s * a, rise + radius);
       const Vec3 cam = camera_.to_camera(centre);
       if (cam.z() <= 1.0) continue;
       const auto px = camera_.project(centre);

@@ -82,7 +82,7 @@ TEST_CASE("a plume behind the ridge has an empty mask while it is hidden", "[sim
   CHECK(cv::countNonZero(early.smoke_mask) == 0);
   CHECK_FALSE(early.smoke_distance_m.has_value());
   // Seen over the ridge once it has risen past the line of sight (about 380 m at 6 km).
-  spec.plumes[0].rise_m_s = 6.0;
+  spec.plumes[0].rise_m_s = 10.0;  // levels off near 600 m
   const sim::SceneRenderer tall(fx.camera, fx.maps, fx.terrain, spec);
   CHECK(tall.render(120.0).smoke);
 }
