@@ -342,16 +342,4 @@ void MapStore::read_layer_rows(const std::string& table, const char* id_column, 
   }
 }
 
-std::vector<std::pair<std::string, std::string>> MapStore::layer_checksums(
-    const std::string& camera_id, const std::string& preset_id, const std::string& kind) {
-  std::vector<std::pair<std::string, std::string>> out;
-  const auto set = latest_set(camera_id, preset_id, kind);
-  if (!set) return out;
-  auto s = db_.prepare("SELECT name, checksum FROM layers WHERE set_id=?1 ORDER BY name");
-  s.bind(1, set->set_id);
-  while (s.step())
-    out.emplace_back(s.column_text(0), s.column_text(1));
-  return out;
-}
-
 }  // namespace vigil::storage

@@ -98,10 +98,6 @@ class MapStore {
   void read_layers_into(const std::string& camera_id, const std::string& preset_id,
                         const std::string& kind, const std::vector<std::string>& names,
                         std::vector<Layer>& layers);
-  // Checksums of the stored blobs of the latest set, by layer name.
-  std::vector<std::pair<std::string, std::string>> layer_checksums(const std::string& camera_id,
-                                                                   const std::string& preset_id,
-                                                                   const std::string& kind);
 
   // Adds a version of a site raster (its layers in one transaction); returns the version.
   std::int64_t write_site_raster(const SiteRasterInfo& info, const std::vector<Layer>& layers,
