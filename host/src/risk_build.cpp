@@ -20,12 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-maps::FwiConstants constants_of(const std::string& name) {
-  if (name == "cffdrs") return maps::FwiConstants::cffdrs;
-  if (name == "vanwagner") return maps::FwiConstants::van_wagner;
-  throw ConfigError("--constants must be cffdrs or vanwagner, not '" + name + "'");
-}
-
 // What a ground pixel outside the static raster gets: every layer at its default.
 float outside_value(const maps::FireRiskModel& model, double factor) {
   maps::RiskCell nothing{};
@@ -111,7 +105,7 @@ FriRefresh refresh_preset_fri(storage::MapStore& store, const storage::PresetRec
 int risk_build(const RiskBuildArgs& args, std::ostream& out) {
   const RiskLayersConfig config = parse_risk_layers_file(args.layers_path);
   const WeatherTable weather = read_weather_csv(args.weather_path);
-  const maps::FwiConstants constants = constants_of(args.constants);
+  const maps::FwiConstants constants = parse_fwi_constants(args.constants);
   auto store = storage::MapStore::open(args.db_path);
   const auto presets = store.presets();
   if (presets.empty())

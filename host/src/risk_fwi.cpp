@@ -20,12 +20,7 @@ std::string format_number(double v) {
 int risk_fwi(const RiskFwiArgs& args, std::ostream& out) {
   FwiRunOptions options;
   options.lat_deg = args.lat_deg;
-  if (args.constants == "cffdrs")
-    options.constants = maps::FwiConstants::cffdrs;
-  else if (args.constants == "vanwagner")
-    options.constants = maps::FwiConstants::van_wagner;
-  else
-    throw ConfigError("--constants must be cffdrs or vanwagner, not '" + args.constants + "'");
+  options.constants = parse_fwi_constants(args.constants);
   options.start = {args.ffmc0, args.dmc0, args.dc0};
   if (!(args.ffmc0 >= 0 && args.ffmc0 <= 101) || !(args.dmc0 >= 0) || !(args.dc0 >= 0))
     throw ConfigError("start-up codes must be FFMC 0..101, DMC >= 0, DC >= 0");

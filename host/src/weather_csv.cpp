@@ -135,6 +135,12 @@ WeatherTable read_weather_csv(const std::string& path) {
   return parse_weather_csv(read_config_text(path, "weather file"), path);
 }
 
+maps::FwiConstants parse_fwi_constants(const std::string& name) {
+  if (name == "cffdrs") return maps::FwiConstants::cffdrs;
+  if (name == "vanwagner") return maps::FwiConstants::van_wagner;
+  throw ConfigError("--constants must be cffdrs or vanwagner, not '" + name + "'");
+}
+
 std::vector<maps::FwiDay> run_fwi(const WeatherTable& table, const FwiRunOptions& options) {
   std::vector<maps::FwiDay> days;
   maps::FwiCodes codes = options.start;

@@ -37,6 +37,9 @@ struct FwiRunOptions {
 // Latitude used when neither the file nor the options give one (cffdrs's default).
 inline constexpr double kDefaultFwiLatitudeDeg = 55.0;
 
+// "cffdrs" or "vanwagner"; anything else is a ConfigError.
+maps::FwiConstants parse_fwi_constants(const std::string& name);
+
 // The FWI System day after day over the table's rows, codes carried over.
 std::vector<maps::FwiDay> run_fwi(const WeatherTable& table, const FwiRunOptions& options);
 
