@@ -15,7 +15,6 @@ constexpr double kUndergroundToleranceM = 0.5;
 LoadedSite load_site(SiteConfig site, const std::vector<std::string>& dem_paths,
                      const std::optional<std::string>& water_override) {
   const auto water = water_override ? water_override : site.water_raster;
-  const auto dem_at_site = maps::sample_dem_height(dem_paths, site.lat_deg, site.lon_deg);
   maps::TerrainLoadOptions load;
   load.max_range_m = site.max_range_m;
   load.earth.refraction_k = site.refraction_k;
@@ -25,9 +24,11 @@ LoadedSite load_site(SiteConfig site, const std::vector<std::string>& dem_paths,
   maps::SiteTerrain terrain = maps::load_site_terrain(dem_paths, site.lat_deg, site.lon_deg, load);
   const double load_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double ground_m = site.ground_elevation_m.value_or(*dem_at_site);
-  const double camera_z = ground_m + site.mast_height_m;
+  // The grid is centred on the site: its surface there is the DEM's (load_site_terrain has
+  // already refused a site outside every DEM), so the DEMs are not opened a second time.
   const double surface_m = terrain.model.raw().bilinear(0.0, 0.0);
+  const double ground_m = site.ground_elevation_m.value_or(surface_m);
+  const double camera_z = ground_m + site.mast_height_m;
   if (camera_z < surface_m - kUndergroundToleranceM) {
     std::ostringstream s;
     s << site.path << ": the camera (ground_elevation_m " << ground_m << " + mast_height_m "

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "vigil/eval/runner.hpp"
 
@@ -70,13 +71,7 @@ Dataset quiet_sequence(const fs::path& dir) {
 }
 
 std::string error_of(const fs::path& dir, bool check_images = false) {
-  try {
-    load_dataset(dir, {check_images});
-  } catch (const DatasetError& e) {
-    return e.what();
-  }
-  FAIL("no error");
-  return {};
+  return vigil::test::message_of<DatasetError>([&] { load_dataset(dir, {check_images}); });
 }
 
 DetectorFactory floor_factory() {

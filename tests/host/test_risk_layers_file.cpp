@@ -1,6 +1,8 @@
 // The fire-risk layers file: documented keys, weights only for the layers named, clear errors.
 #include <catch2/catch.hpp>
 
+#include "expect_error.hpp"
+
 #include "vigil/host/risk_layers_file.hpp"
 #include "vigil/host/site_file.hpp"
 
@@ -24,13 +26,8 @@ alpha = 0.25
 )";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_risk_layers_text(text, "/site/layers.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  FAIL("no error");
-  return {};
+  return vigil::test::message_of<ConfigError>(
+      [&] { parse_risk_layers_text(text, "/site/layers.toml"); });
 }
 }  // namespace
 

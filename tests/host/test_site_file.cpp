@@ -1,6 +1,8 @@
 // The site file: the documented keys, and every error naming the file, line and field.
 #include <catch2/catch.hpp>
 
+#include "expect_error.hpp"
+
 #include "vigil/host/site_file.hpp"
 
 using namespace vigil::host;
@@ -49,13 +51,7 @@ std::string replace(std::string text, const std::string& from, const std::string
 }
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_site_text(text, "site.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  FAIL("no error");
-  return {};
+  return vigil::test::message_of<ConfigError>([&] { parse_site_text(text, "site.toml"); });
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 // Weather CSV: the cffdrs column names in any case and either separator; errors naming row and
 // column; `vigil risk fwi` writes nothing when the input has an error.
 #include <catch2/catch.hpp>
+
 #include <filesystem>
 #include <fstream>
+#include "expect_error.hpp"
 
 #include "test_support.hpp"
 #include "vigil/host/site_file.hpp"
@@ -19,13 +21,7 @@ const std::string kGood =
     "-100,40,1985,4,15,8.5,40,17,0\n";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_weather_csv(text, "w.csv");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  FAIL("no error");
-  return {};
+  return vigil::test::message_of<ConfigError>([&] { parse_weather_csv(text, "w.csv"); });
 }
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "expect_error.hpp"
 #include "gdal_fixtures.hpp"
 #include "test_support.hpp"
 #include "vigil/maps/dem_loader.hpp"
@@ -92,23 +93,17 @@ TEST_CASE("a site outside every DEM is an error naming the DEMs", "[dem]") {
   TempDir dir;
   write_test_raster(dir.file("far.tif"), 4326, 20.0, 50.0, 0.001, 50, 50,
                     [](double, double) { return 1.0; });
-  try {
-    load_site_terrain({dir.file("far.tif")}, 45.0, 15.0, short_range());
-    FAIL("no error");
-  } catch (const InputError& e) {
-    CHECK_THAT(e.what(), Catch::Contains("outside every DEM") && Catch::Contains("far.tif"));
-  }
+  CHECK_THAT(vigil::test::message_of<InputError>(
+                 [&] { load_site_terrain({dir.file("far.tif")}, 45.0, 15.0, short_range()); }),
+             Catch::Contains("outside every DEM") && Catch::Contains("far.tif"));
 }
 
 TEST_CASE("an unreadable DEM is an error naming the file", "[dem]") {
   TempDir dir;
   std::ofstream(dir.file("junk.tif")) << "this is not a raster";
-  try {
-    load_site_terrain({dir.file("junk.tif")}, 45.0, 15.0, short_range());
-    FAIL("no error");
-  } catch (const InputError& e) {
-    CHECK_THAT(e.what(), Catch::Contains("junk.tif") && Catch::Contains("cannot read"));
-  }
+  CHECK_THAT(vigil::test::message_of<InputError>(
+                 [&] { load_site_terrain({dir.file("junk.tif")}, 45.0, 15.0, short_range()); }),
+             Catch::Contains("junk.tif") && Catch::Contains("cannot read"));
   CHECK_THROWS_AS(load_site_terrain({dir.file("missing.tif")}, 45.0, 15.0, short_range()),
                   InputError);
 }

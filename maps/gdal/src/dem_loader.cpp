@@ -89,12 +89,6 @@ std::optional<double> sample_first(std::vector<RasterSampler>& rasters, double l
 
 }  // namespace
 
-std::optional<double> sample_dem_height(const std::vector<std::string>& dem_paths, double lat_deg,
-                                        double lon_deg) {
-  auto rasters = open_all(dem_paths);
-  return sample_first(rasters, lat_deg, lon_deg);
-}
-
 SiteTerrain load_site_terrain(const std::vector<std::string>& dem_paths, double site_lat_deg,
                               double site_lon_deg, const TerrainLoadOptions& options) {
   auto rasters = open_all(dem_paths);

@@ -30,8 +30,4 @@ struct TerrainLoadOptions {
 SiteTerrain load_site_terrain(const std::vector<std::string>& dem_paths, double site_lat_deg,
                               double site_lon_deg, const TerrainLoadOptions& options);
 
-// Height of the DEMs at a geodetic point (first DEM with data), nullopt when none covers it.
-std::optional<double> sample_dem_height(const std::vector<std::string>& dem_paths, double lat_deg,
-                                        double lon_deg);
-
 }  // namespace vigil::maps
