@@ -1,5 +1,16 @@
-# vigil_detect: the detector interface (and, with issue #5, the three methods and adaptations).
-# Pure: OpenCV core/imgproc only.
-add_library(vigil_detect src/detector.cpp)
+# vigil_detect: the detector interface, the paper's three methods and the §5 adaptations.
+# Pure: OpenCV core/imgproc only; no files, clocks or sockets.
+add_library(vigil_detect
+  src/detector.cpp
+  src/params.cpp
+  src/adaptation.cpp
+  src/image_ops.cpp
+  src/background.cpp
+  src/tracker.cpp
+  src/method_base.cpp
+  src/method1.cpp
+  src/method2.cpp
+  src/method3.cpp
+  src/methods.cpp)
 target_include_directories(vigil_detect PUBLIC include)
 target_link_libraries(vigil_detect PUBLIC opencv_core PRIVATE opencv_imgproc)

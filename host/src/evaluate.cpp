@@ -1,9 +1,13 @@
-// vigil dataset import / vigil eval: thin wrappers over vigil::eval.
+// vigil dataset import / vigil eval: thin wrappers over vigil::eval and vigil::detect.
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
+#include <map>
+#include <sstream>
 
+#include "vigil/detect/methods.hpp"
 #include "vigil/eval/runner.hpp"
+#include "vigil/eval/scene_maps.hpp"
 #include "vigil/host/commands.hpp"
 #include "vigil/host/site_file.hpp"
 
@@ -34,6 +38,76 @@ std::vector<eval::Dataset> load_datasets(const std::vector<std::string>& dirs) {
   return out;
 }
 
+const char* const kAdaptationNames[] = {"motion_threshold", "blur", "min_area", "growth", "fri"};
+
+bool* switch_of(detect::AdaptationSwitches& s, const std::string& name) {
+  bool* all[] = {&s.motion_threshold, &s.blur, &s.min_area, &s.growth, &s.fri};
+  for (std::size_t k = 0; k < std::size(kAdaptationNames); ++k)
+    if (name == kAdaptationNames[k]) return all[k];
+  throw ConfigError("--adaptations: unknown adaptation '" + name +
+                    "'; known: motion_threshold, blur, min_area, growth, fri");
+}
+
+detect::AdaptationSwitches parse_adaptations(const std::string& list) {
+  if (list == "all") return {};
+  detect::AdaptationSwitches s = detect::AdaptationSwitches::none();
+  std::stringstream in(list);
+  for (std::string name; std::getline(in, name, ',');)
+    *switch_of(s, name) = true;
+  return s;
+}
+
+std::map<std::string, double> parse_overrides(const std::vector<std::string>& items) {
+  std::map<std::string, double> out;
+  for (const auto& item : items) {
+    const auto eq = item.find('=');
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      if (eq != std::string::npos) value = std::stod(item.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (eq == std::string::npos || eq == 0 || used == 0 || used != item.size() - eq - 1)
+      throw ConfigError("--set must be NAME=NUMBER, not '" + item + "'");
+    out[item.substr(0, eq)] = value;
+  }
+  return out;
+}
+
+// The maps of every sequence's preset, loaded once (the detectors share them read-only). The
+// --maps store overrides the manifests'; sequences without a source get none.
+using MapsCache = std::map<std::string, detect::SceneMaps>;
+std::string maps_key(const eval::Dataset& d, const std::optional<std::string>& maps_db) {
+  if (!d.source) return {};
+  fs::path db;
+  if (maps_db)
+    db = *maps_db;
+  else if (d.source->maps_db)
+    db = d.path_of(*d.source->maps_db);
+  else
+    return {};
+  return fs::weakly_canonical(db).string() + "|" + d.source->camera + "|" + d.source->preset;
+}
+
+MapsCache load_maps(const std::vector<eval::Dataset>& datasets,
+                    const std::optional<std::string>& maps_db) {
+  MapsCache cache;
+  for (const auto& d : datasets) {
+    const std::string key = maps_key(d, maps_db);
+    if (key.empty() || cache.count(key)) continue;
+    const auto bar = key.find('|');
+    cache[key] = eval::load_scene_maps(key.substr(0, bar), d.source->camera, d.source->preset);
+  }
+  return cache;
+}
+
+struct RunSpec {
+  std::string method, variant;  // labels in the report
+  detect::DetectorConfig config;
+  bool floor = false;
+};
+
 }  // namespace
 
 int dataset_import(const DatasetImportArgs& args, std::ostream& out) {
@@ -54,17 +128,12 @@ int dataset_import(const DatasetImportArgs& args, std::ostream& out) {
 }
 
 int evaluate(const EvalArgs& args, std::ostream& out) {
-  // The paper's three methods arrive with issue #5; until then only the trivial frame-difference
-  // floor (the harness's fixture) can run, to show what a method must beat.
-  static const std::vector<std::string> kMethods = {"m1", "m2", "m3"};
   std::vector<std::string> methods;
   if (args.method == "all")
-    methods = {"floor"};
-  else if (args.method == "floor")
-    methods = {"floor"};
-  else if (std::find(kMethods.begin(), kMethods.end(), args.method) != kMethods.end())
-    throw ConfigError("method " + args.method +
-                      " is not implemented yet (issue #5); available: floor");
+    methods = {"m1", "m2", "m3"};
+  else if (args.method == "m1" || args.method == "m2" || args.method == "m3" ||
+           args.method == "floor")
+    methods = {args.method};
   else
     throw ConfigError("--method must be m1, m2, m3, all or floor, not '" + args.method + "'");
   std::vector<std::string> variants;
@@ -74,27 +143,74 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
     variants = {args.variant};
   else
     throw ConfigError("--variant must be standard, adaptive or both, not '" + args.variant + "'");
+  const auto overrides = parse_overrides(args.overrides);
+  const auto adaptations = parse_adaptations(args.adaptations);
+
+  std::vector<RunSpec> specs;
+  for (const auto& method : methods) {
+    if (method == "floor") {
+      specs.push_back({"floor", "standard", {}, true});  // the harness's fixture, no maps
+      continue;
+    }
+    for (const auto& variant : variants) {
+      RunSpec spec{method, variant, {}, false};
+      spec.config.method = detect::parse_method(method);
+      spec.config.variant = detect::parse_variant(variant);
+      spec.config.adaptations = adaptations;
+      spec.config.overrides = overrides;
+      specs.push_back(spec);
+    }
+    if (args.ablation)
+      for (const char* name : kAdaptationNames) {
+        RunSpec spec{method, std::string("only-") + name, {}, false};
+        spec.config.method = detect::parse_method(method);
+        spec.config.variant = detect::Variant::adaptive;
+        spec.config.adaptations = detect::AdaptationSwitches::none();
+        *switch_of(spec.config.adaptations, name) = true;
+        spec.config.overrides = overrides;
+        specs.push_back(spec);
+      }
+  }
+  // Unknown parameter names fail here, before any frame is read.
+  for (const auto& spec : specs)
+    if (!spec.floor) detect::make_detector({spec.config.method, detect::Variant::standard, {}, {},
+                                            spec.config.overrides},
+                                           {});
 
   const auto datasets = load_datasets(args.dataset_dirs);
+  const MapsCache maps = load_maps(datasets, args.maps_db);
   std::vector<eval::RunOutcome> runs;
   eval::RunOptions options;
   options.report_dir = args.out_dir;
-  for (const auto& method : methods)
-    for (const auto& variant : variants) {
-      if (method == "floor" && variant == "adaptive") continue;  // the floor uses no maps
-      runs.push_back(eval::run_evaluation(
-          datasets, method, variant,
-          [](const eval::Dataset&) { return std::make_unique<detect::FrameDifferenceFloor>(); },
-          options));
-      const auto m = eval::measures_of(runs.back().global);
-      const auto& r = runs.back();
-      const double frames = double(std::max<std::size_t>(r.frames, 1));
-      out << std::fixed << std::setprecision(3) << method << " " << variant << ": cd " << m.cd
-          << " fa " << m.fa << " mcc " << m.mcc << "; " << r.frames << " frames in "
-          << std::setprecision(1) << r.total_s << " s wall (" << 1000 * r.total_s / frames
-          << " ms/frame, sequences in parallel), detector " << 1000 * r.detector_s / frames
-          << " ms/frame of thread time\n";
+  for (const auto& spec : specs) {
+    const eval::DetectorFactory factory =
+        [&](const eval::Dataset& d) -> std::unique_ptr<detect::Detector> {
+      if (spec.floor) return std::make_unique<detect::FrameDifferenceFloor>();
+      const std::string key = maps_key(d, args.maps_db);
+      const auto found = maps.find(key);
+      try {
+        return detect::make_detector(spec.config,
+                                     found == maps.end() ? detect::SceneMaps{} : found->second);
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(d.manifest_path().string() + ": " + e.what());
+      }
+    };
+    runs.push_back(eval::run_evaluation(datasets, spec.method, spec.variant, factory, options));
+    const auto m = eval::measures_of(runs.back().global);
+    const auto& r = runs.back();
+    const double frames = double(std::max<std::size_t>(r.frames, 1));
+    std::size_t detected = 0, with_smoke = 0;
+    for (const auto& s : r.sequences) {
+      with_smoke += s.smoke;
+      detected += s.detected;
     }
+    out << std::fixed << std::setprecision(3) << spec.method << " " << spec.variant << ": cd "
+        << m.cd << " fa " << m.fa << " mcc " << m.mcc << ", " << detected << "/" << with_smoke
+        << " smoke sequences; " << r.frames << " frames in " << std::setprecision(1) << r.total_s
+        << " s wall (" << 1000 * r.total_s / frames
+        << " ms/frame, sequences in parallel), detector " << 1000 * r.detector_s / frames
+        << " ms/frame of thread time\n";
+  }
   eval::write_report(runs, args.out_dir);
   out << "report: " << (fs::path(args.out_dir) / "tables.md").string()
       << ", summary.json, observer_*.png\n";

@@ -127,6 +127,14 @@ int main(int argc, char** argv) {
   ev->add_option("--method", eval_args.method, "m1|m2|m3|all|floor")->capture_default_str();
   ev->add_option("--variant", eval_args.variant, "standard|adaptive|both")->capture_default_str();
   ev->add_option("--out", eval_args.out_dir, "report directory")->required();
+  ev->add_option("--set", eval_args.overrides,
+                 "NAME=VALUE: a method parameter, for both variants (repeat)");
+  ev->add_option("--adaptations", eval_args.adaptations,
+                 "the adaptive variant's adaptations: all, or a comma list of motion_threshold, "
+                 "blur, min_area, growth, fri")
+      ->capture_default_str();
+  ev->add_flag("--ablation", eval_args.ablation,
+               "also run the adaptive variant with each adaptation alone");
 
   SimArgs sim_args;
   auto* sm =

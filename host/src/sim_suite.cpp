@@ -65,6 +65,12 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
   build.db_path = db;
   build.progress = false;
   maps_build(build, quiet);
+  // The fire risk index layer, so the adaptive variants' FRI verification has its map (§5).
+  RiskBuildArgs risk;
+  risk.db_path = db;
+  risk.layers_path = (dir / "terrain" / "terrain.layers.toml").string();
+  risk.weather_path = (dir / "terrain" / "terrain.weather.csv").string();
+  risk_build(risk, quiet);
 
   const LoadedSite site = load_site(parse_site_file(site_file), {dem}, std::nullopt);
   const auto& camera_config = site.config.cameras.front();

@@ -73,6 +73,11 @@ struct EvalArgs {
   std::string method = "all";
   std::string variant = "both";
   std::string out_dir;
+  std::vector<std::string> overrides;  // NAME=VALUE, a method's base parameter (both variants)
+  // Which adaptations the adaptive variant applies: "all", or a comma list of motion_threshold,
+  // blur, min_area, growth, fri.
+  std::string adaptations = "all";
+  bool ablation = false;  // also run the adaptive variant with each adaptation alone
 };
 int evaluate(const EvalArgs& args, std::ostream& out);
 

@@ -1,0 +1,46 @@
+#pragma once
+// The per-pixel parameter maps of the adaptive variants (§5), computed once when a preset's maps
+// are loaded, and the region rules shared by every method: minimum area, growth rate, FRI.
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+
+#include "vigil/detect/detector.hpp"
+#include "vigil/detect/params.hpp"
+
+namespace vigil::detect {
+
+// Throws std::invalid_argument when the maps do not fit the frame size or hold values no ray
+// cast can give: NaN or non-positive coverage / distance on a pixel with a ground point (terrain,
+// water), negative coverage anywhere, FRI outside [0, 1], an unknown class.
+void validate_maps(const SceneMaps& maps, cv::Size frame_size);
+
+struct ParameterMaps {
+  // Multiplies the motion threshold: 1 + 0.10 g(x), g = +1 at the nearest ground, -1 at the
+  // farthest and in the sky (ALGORITHMS.md A.5.1). All ones when the adaptation is off.
+  cv::Mat1f threshold_scale;
+  // Radius r of the horizontal box blur (length 2r + 1) per pixel, 0 = none (A.5.2).
+  cv::Mat1b blur_radius_px;
+  bool blur_active = false;
+};
+
+ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
+                                   const AdaptationSwitches& switches,
+                                   const AdaptationParams& params, bool blur_allowed);
+
+// out(x) = mean of in over [x - r(x), x + r(x)] on the same row (clamped at the borders): one
+// pass of a row prefix sum, so the cost does not depend on the lengths.
+void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv::Mat1b& out);
+
+// Fills the map-derived fields of a region (areas, distances, ground point, mean FRI) from the
+// pixels of its mask; fields stay 0 / empty without maps. Returns false when the region has no
+// pixel with a ground point (all sky): its area and risk are unknown.
+bool measure_region(const SceneMaps& maps, Region& region);
+
+// §5 rules on a measured region. The growth rule needs the area a while ago (none: passes).
+bool passes_min_area(const Region& region);
+bool passes_growth(double area_now_m2, double area_before_m2, double dt_s);
+bool passes_fri(const Region& region, const AdaptationParams& params);
+
+}  // namespace vigil::detect

@@ -1,0 +1,37 @@
+#pragma once
+// Image measurements shared by the methods: luminance and chrominance planes, single-level 2-D
+// wavelet energy, the convexity test, connected components grouped into candidate regions.
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace vigil::detect {
+
+// Y (luma) and the chroma saturation |Cb - 128| + |Cr - 128| (0 = grey) of an 8-bit BGR frame.
+void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation);
+
+// High-frequency energy of one level of the Haar transform (A.1 step 2): the sum of
+// LH^2 + HL^2 + HH^2 over the 2x2 blocks of roi that hold a pixel of mask (roi-sized, may be
+// empty = all). Works on 8-bit or float images.
+double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask);
+// The number of 2x2 blocks wavelet_energy() sums over, for a per-block noise floor.
+int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask);
+
+// A.1 step 5: of 5 equally spaced horizontal and 5 vertical lines across the mask, how many cross
+// the region in one run (gaps of up to max_gap_px pixels are ignored).
+int convex_lines(const cv::Mat1b& mask, int max_gap_px = 2);
+
+struct Candidate {
+  cv::Rect bbox;
+  cv::Mat1b mask;  // bbox-sized, 255 inside
+  int pixel_count = 0;
+};
+
+// 8-connected components of a 0/255 mask with at least min_pixels pixels; components whose boxes
+// are within merge_gap_px of each other are one candidate (a plume torn by noise stays one).
+std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels,
+                                     int merge_gap_px);
+
+}  // namespace vigil::detect

@@ -1,0 +1,64 @@
+#pragma once
+// Named parameters of the detectors: the paper's adaptation constants (§5) and a small registry
+// through which a method's base parameters can be overridden by name (the sweep of
+// docs/EVALUATION.md). Every value carries its unit and its source.
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vigil::detect {
+
+// The five map-based adaptations of §5; each can be switched off alone (ablation).
+struct AdaptationSwitches {
+  bool motion_threshold = true;  // per-pixel motion threshold from distance, at most +-10 %
+  bool blur = true;              // horizontal motion blur whose length falls with distance
+  bool min_area = true;          // minimum region of 30 m^2
+  bool growth = true;            // growth rate within mu +- 6 sigma
+  bool fri = true;               // final verification by the region's mean fire risk index
+  static AdaptationSwitches none() { return {false, false, false, false, false}; }
+  bool any() const { return motion_threshold || blur || min_area || growth || fri; }
+};
+
+namespace paper {
+// §5: thresholds are scaled by at most 10 %: near pixels less sensitive, far pixels more.
+inline constexpr double kThresholdScaleMax = 0.10;
+// §5: the smallest smoke region worth an alarm, as min coverage x pixel count.
+inline constexpr double kMinRegionArea_m2 = 30.0;
+// §5: frontal area rate of spread in the first 3 minutes, mean and standard deviation, and the
+// accepted interval mu +- 6 sigma.
+inline constexpr double kGrowthMean_m2_s = 16.04;
+inline constexpr double kGrowthSigma_m2_s = 76.33;
+inline constexpr double kGrowthSigmas = 6.0;
+}  // namespace paper
+
+// Our choices for the free parts of the adaptations (ALGORITHMS.md A.5 [SUG]).
+struct AdaptationParams {
+  // Longest horizontal blur, px, reached at the reference distance (the nearest 5 % of the
+  // ground pixels); beyond it the length falls as D_ref / D.
+  double blur_max_px = 9.0;
+  double blur_reference_quantile = 0.05;
+  // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
+  // pixels is not read as a burst (our choice).
+  double growth_window_s = 5.0;
+  // A region is kept when its mean FRI is at least this; fri_class() fifths, so 0.2 is the start
+  // of "low": only (nearly) risk-free ground such as water and bare rock is rejected (our choice:
+  // the paper gives no value; "moderate" would silence whole wet days).
+  double fri_min = 0.2;
+};
+
+// A method's tunable numbers by name, for overrides from the command line and the sweep.
+class ParamTable {
+ public:
+  void add(std::string name, double* value) { entries_.emplace_back(std::move(name), value); }
+  // Throws std::invalid_argument naming the parameter and the known names.
+  void set(const std::string& name, double value);
+  void apply(const std::map<std::string, double>& overrides);
+  std::vector<std::pair<std::string, double>> values() const;
+
+ private:
+  std::vector<std::pair<std::string, double*>> entries_;
+};
+
+}  // namespace vigil::detect

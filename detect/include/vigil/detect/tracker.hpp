@@ -1,0 +1,51 @@
+#pragma once
+// Frame-to-frame association of candidate regions, with the short history the temporal rules
+// need (growth rate, persistence, Method 3's dynamics).
+
+#include <opencv2/core.hpp>
+
+#include <deque>
+#include <memory>
+#include <vector>
+
+namespace vigil::detect {
+
+struct Observation {
+  double t_s = 0;
+  int pixel_count = 0;
+  double area_m2 = 0;  // min-coverage area (§5); 0 without maps
+  double centroid_y = 0;
+  int top_y = 0;
+};
+
+struct Track {
+  int id = 0;
+  cv::Rect bbox;
+  int misses = 0;  // consecutive frames without a candidate
+  int passes = 0;  // consecutive frames in which the region passed every test
+  bool alarmed = false;
+  std::deque<Observation> history;  // oldest first, at most kHistory
+
+  static constexpr std::size_t kHistory = 32;
+  // The newest observation at least window_s older than t_s; nullptr when there is none.
+  const Observation* before(double t_s, double window_s) const;
+  void record(const Observation& o);
+};
+
+class Tracker {
+ public:
+  explicit Tracker(int margin_px = 4, int max_misses = 2)
+      : margin_px_(margin_px), max_misses_(max_misses) {}
+  // One track per box, one box per track: greatest overlap of the boxes grown by the margin,
+  // largest boxes first; the others start new tracks. Tracks without a box for more than
+  // max_misses frames are forgotten. The pointers stay valid until the next call.
+  std::vector<Track*> associate(const std::vector<cv::Rect>& boxes);
+  std::size_t size() const { return tracks_.size(); }
+
+ private:
+  int margin_px_, max_misses_;
+  int next_id_ = 1;
+  std::vector<std::unique_ptr<Track>> tracks_;
+};
+
+}  // namespace vigil::detect

@@ -1,0 +1,175 @@
+#include "vigil/detect/adaptation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vigil::detect {
+namespace {
+
+constexpr std::uint8_t kTerrain = 0, kSky = 1, kBeyond = 2, kWater = 3;
+
+bool has_ground(std::uint8_t c) { return c == kTerrain || c == kWater; }
+
+std::string at(int u, int v) {
+  return " at pixel (" + std::to_string(u) + "," + std::to_string(v) + ")";
+}
+
+void check_size(const cv::Mat& m, cv::Size frame_size, const char* name) {
+  if (!m.empty() && m.size() != frame_size)
+    throw std::invalid_argument(std::string("maps: the ") + name + " layer is " +
+                                std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                                ", the frames " + std::to_string(frame_size.width) + "x" +
+                                std::to_string(frame_size.height));
+}
+
+}  // namespace
+
+void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
+  if (maps.empty()) return;
+  check_size(maps.pixel_class, frame_size, "class");
+  check_size(maps.distance_m, frame_size, "distance");
+  check_size(maps.coverage_m2, frame_size, "coverage");
+  check_size(maps.fri, frame_size, "fri");
+  if (maps.distance_m.empty() || maps.coverage_m2.empty())
+    throw std::invalid_argument("maps: the class layer comes without distance or coverage");
+  for (int v = 0; v < frame_size.height; ++v)
+    for (int u = 0; u < frame_size.width; ++u) {
+      const std::uint8_t c = maps.pixel_class(v, u);
+      if (c > kWater) throw std::invalid_argument("maps: unknown pixel class" + at(u, v));
+      const float d = maps.distance_m(v, u), a = maps.coverage_m2(v, u);
+      if (a < 0) throw std::invalid_argument("maps: negative coverage" + at(u, v));
+      if (has_ground(c) && !(std::isfinite(a) && a > 0))
+        throw std::invalid_argument("maps: NaN or zero coverage on a ground pixel" + at(u, v));
+      if (has_ground(c) && !(std::isfinite(d) && d > 0))
+        throw std::invalid_argument("maps: NaN or non-positive distance on a ground pixel" +
+                                    at(u, v));
+      if (!maps.fri.empty()) {
+        const float f = maps.fri(v, u);
+        if (f < 0 || f > 1 || (has_ground(c) && std::isnan(f)))
+          throw std::invalid_argument("maps: fire risk index outside [0, 1]" + at(u, v));
+      }
+    }
+}
+
+ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
+                                   const AdaptationSwitches& switches,
+                                   const AdaptationParams& params, bool blur_allowed) {
+  ParameterMaps out;
+  out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
+  out.blur_radius_px = cv::Mat1b(frame_size, std::uint8_t(0));
+  if (maps.empty()) return out;
+  std::vector<float> ground;
+  for (int v = 0; v < frame_size.height; ++v)
+    for (int u = 0; u < frame_size.width; ++u)
+      if (has_ground(maps.pixel_class(v, u))) ground.push_back(maps.distance_m(v, u));
+  if (ground.empty()) return out;
+  std::sort(ground.begin(), ground.end());
+  const double d_min = ground.front(), d_max = ground.back();
+  const double d_ref = ground[std::size_t(params.blur_reference_quantile * (ground.size() - 1))];
+  const double span = std::max(d_max - d_min, 1.0);
+  const double blur_max = std::clamp(params.blur_max_px, 1.0, 255.0);
+  for (int v = 0; v < frame_size.height; ++v)
+    for (int u = 0; u < frame_size.width; ++u) {
+      const std::uint8_t c = maps.pixel_class(v, u);
+      const double d = has_ground(c) ? double(maps.distance_m(v, u)) : d_max;
+      if (switches.motion_threshold) {
+        // A.5.1: g = +1 at the nearest ground (threshold +10 %, less sensitive), -1 at the
+        // farthest and in the sky (-10 %, distant movement is small).
+        const double g = std::clamp(1.0 - 2.0 * (d - d_min) / span, -1.0, 1.0);
+        out.threshold_scale(v, u) = float(1.0 + paper::kThresholdScaleMax * g);
+      }
+      if (switches.blur && blur_allowed && has_ground(c)) {
+        // A.5.2: length L = clamp(round(L_max D_ref / D), 1, L_max); radius (L - 1) / 2.
+        const double length = std::clamp(std::round(blur_max * d_ref / d), 1.0, blur_max);
+        out.blur_radius_px(v, u) = std::uint8_t((int(length) - 1) / 2);
+      }
+    }
+  out.blur_active = cv::countNonZero(out.blur_radius_px) > 0;
+  return out;
+}
+
+void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv::Mat1b& out) {
+  CV_Assert(in.size() == radius_px.size());
+  out.create(in.size());
+  std::vector<std::uint32_t> prefix(std::size_t(in.cols) + 1);
+  for (int v = 0; v < in.rows; ++v) {
+    const std::uint8_t* src = in.ptr(v);
+    const std::uint8_t* rad = radius_px.ptr(v);
+    std::uint8_t* dst = out.ptr(v);
+    prefix[0] = 0;
+    for (int u = 0; u < in.cols; ++u)
+      prefix[std::size_t(u) + 1] = prefix[std::size_t(u)] + src[u];
+    for (int u = 0; u < in.cols; ++u) {
+      const int r = rad[u];
+      if (r == 0) {
+        dst[u] = src[u];
+        continue;
+      }
+      const int lo = std::max(u - r, 0), hi = std::min(u + r, in.cols - 1);
+      const std::uint32_t sum = prefix[std::size_t(hi) + 1] - prefix[std::size_t(lo)];
+      const std::uint32_t n = std::uint32_t(hi - lo + 1);
+      dst[u] = std::uint8_t((sum + n / 2) / n);
+    }
+  }
+}
+
+bool measure_region(const SceneMaps& maps, Region& region) {
+  if (maps.empty()) return false;
+  double min_cov = INFINITY, sum_cov = 0, sum_fri = 0;
+  int fri_n = 0, lowest_v = -1, lowest_u = -1;
+  std::vector<float> distances;
+  for (int y = 0; y < region.mask.rows; ++y)
+    for (int x = 0; x < region.mask.cols; ++x) {
+      if (!region.mask(y, x)) continue;
+      const int u = region.bbox.x + x, v = region.bbox.y + y;
+      if (!has_ground(maps.pixel_class(v, u))) continue;
+      const double a = maps.coverage_m2(v, u);
+      min_cov = std::min(min_cov, a);
+      sum_cov += a;
+      distances.push_back(maps.distance_m(v, u));
+      if (!maps.fri.empty()) {
+        sum_fri += maps.fri(v, u);
+        ++fri_n;
+      }
+      if (v > lowest_v) {
+        lowest_v = v;
+        lowest_u = u;
+      }
+    }
+  if (distances.empty()) return false;
+  // §5: the conservative area is the smallest pixel's coverage times the pixel count (the sky
+  // part of a plume has no coverage of its own; it is counted at the ground's smallest).
+  region.area_min_m2 = min_cov * region.pixel_count;
+  region.area_sum_m2 = sum_cov;
+  const auto mid = distances.begin() + std::ptrdiff_t(distances.size() / 2);
+  std::nth_element(distances.begin(), mid, distances.end());
+  region.distance_median_m = *mid;
+  region.distance_min_m = *std::min_element(distances.begin(), distances.end());
+  region.mean_fri = fri_n ? sum_fri / fri_n : 0.0;
+  if (!maps.lat_deg.empty() && !maps.lon_deg.empty()) {
+    region.lat_deg = maps.lat_deg(lowest_v, lowest_u);
+    region.lon_deg = maps.lon_deg(lowest_v, lowest_u);
+  }
+  return true;
+}
+
+bool passes_min_area(const Region& region) {
+  return region.area_min_m2 >= paper::kMinRegionArea_m2;
+}
+
+bool passes_growth(double area_now_m2, double area_before_m2, double dt_s) {
+  if (!(dt_s > 0)) return true;
+  const double rate_m2_s = (area_now_m2 - area_before_m2) / dt_s;
+  const double half_width = paper::kGrowthSigmas * paper::kGrowthSigma_m2_s;
+  return rate_m2_s >= paper::kGrowthMean_m2_s - half_width &&
+         rate_m2_s <= paper::kGrowthMean_m2_s + half_width;
+}
+
+bool passes_fri(const Region& region, const AdaptationParams& params) {
+  return region.mean_fri >= params.fri_min;
+}
+
+}  // namespace vigil::detect

@@ -1,0 +1,53 @@
+#include "vigil/detect/background.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vigil::detect {
+
+void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale,
+                              cv::Mat1b& foreground) {
+  foreground.create(luma.size());
+  if (background_.empty() || background_.size() != luma.size()) {
+    luma.convertTo(background_, CV_32F);  // B_0 = I_0
+    threshold_ = cv::Mat1f(luma.size(), float(params_.t0_grey));
+    previous_ = luma.clone();
+    before_previous_ = luma.clone();
+    foreground.setTo(0);
+    return;
+  }
+  const float a = float(params_.alpha), a_fg = float(params_.alpha_foreground);
+  const float c = float(params_.c);
+  const float t_min = float(params_.t_min_grey), t_max = float(params_.t_max_grey);
+  const bool three = params_.three_frame;
+  for (int v = 0; v < luma.rows; ++v) {
+    const std::uint8_t* in = luma.ptr(v);
+    std::uint8_t* prev = previous_.ptr(v);
+    std::uint8_t* prev2 = before_previous_.ptr(v);
+    const float* scale = threshold_scale.ptr<float>(v);
+    float* bg = background_.ptr<float>(v);
+    float* th = threshold_.ptr<float>(v);
+    std::uint8_t* fg = foreground.ptr(v);
+    for (int u = 0; u < luma.cols; ++u) {
+      const float i = in[u];
+      const float t = th[u] * scale[u];
+      const bool moving = std::abs(i - float(prev[u])) > t &&
+                          (!three || std::abs(i - float(prev2[u])) > t);
+      const float diff = std::abs(i - bg[u]);
+      const bool is_fg = diff > t;
+      fg[u] = is_fg ? 255 : 0;
+      if (!moving) {
+        if (is_fg) {
+          bg[u] = a_fg * bg[u] + (1 - a_fg) * i;
+        } else {
+          bg[u] = a * bg[u] + (1 - a) * i;
+          th[u] = std::clamp(a * th[u] + (1 - a) * c * diff, t_min, t_max);
+        }
+      }
+      prev2[u] = prev[u];
+      prev[u] = in[u];
+    }
+  }
+}
+
+}  // namespace vigil::detect

@@ -1,0 +1,155 @@
+#include "vigil/detect/image_ops.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace vigil::detect {
+
+void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation) {
+  cv::Mat ycrcb;
+  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);
+  luma.create(bgr.size());
+  chroma_saturation.create(bgr.size());
+  for (int v = 0; v < bgr.rows; ++v) {
+    const std::uint8_t* p = ycrcb.ptr<std::uint8_t>(v);
+    std::uint8_t* y = luma.ptr(v);
+    std::uint8_t* s = chroma_saturation.ptr(v);
+    for (int u = 0; u < bgr.cols; ++u, p += 3) {
+      y[u] = p[0];
+      s[u] = std::uint8_t(std::min(std::abs(int(p[1]) - 128) + std::abs(int(p[2]) - 128), 255));
+    }
+  }
+}
+
+namespace {
+
+template <typename T>
+double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
+  double sum = 0;
+  for (int y = 0; y + 1 < roi.height; y += 2) {
+    const T* r0 = image.ptr<T>(roi.y + y) + roi.x;
+    const T* r1 = image.ptr<T>(roi.y + y + 1) + roi.x;
+    for (int x = 0; x + 1 < roi.width; x += 2) {
+      if (!mask.empty() &&
+          !(mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1)))
+        continue;
+      const double a = r0[x], b = r0[x + 1], c = r1[x], d = r1[x + 1];
+      const double lh = (a + b - c - d) / 4, hl = (a - b + c - d) / 4, hh = (a - b - c + d) / 4;
+      sum += lh * lh + hl * hl + hh * hh;
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
+double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
+  roi &= cv::Rect(0, 0, image.cols, image.rows);
+  CV_Assert(mask.empty() || mask.size() == roi.size());
+  if (image.type() == CV_8UC1) return energy_of<std::uint8_t>(image, roi, mask);
+  CV_Assert(image.type() == CV_32FC1);
+  return energy_of<float>(image, roi, mask);
+}
+
+int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask) {
+  int n = 0;
+  for (int y = 0; y + 1 < roi.height; y += 2)
+    for (int x = 0; x + 1 < roi.width; x += 2)
+      n += mask.empty() || (mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1));
+  return n;
+}
+
+namespace {
+
+// Whether the set pixels on a line form one run, ignoring gaps of up to max_gap pixels.
+template <typename At>
+bool one_run(int length, At at, int max_gap) {
+  int runs = 0, last_set = -(max_gap + 2);
+  for (int i = 0; i < length; ++i)
+    if (at(i)) {
+      if (i - last_set - 1 > max_gap) ++runs;
+      last_set = i;
+    }
+  return runs <= 1;
+}
+
+}  // namespace
+
+int convex_lines(const cv::Mat1b& mask, int max_gap_px) {
+  int good = 0;
+  for (int k = 1; k <= 5; ++k) {
+    const int row = std::min(mask.rows - 1, k * mask.rows / 6);
+    const int col = std::min(mask.cols - 1, k * mask.cols / 6);
+    good += one_run(mask.cols, [&](int i) { return mask(row, i) != 0; }, max_gap_px);
+    good += one_run(mask.rows, [&](int i) { return mask(i, col) != 0; }, max_gap_px);
+  }
+  return good;
+}
+
+std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels,
+                                     int merge_gap_px) {
+  cv::Mat1i labels;
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8, CV_32S);
+  struct Group {
+    cv::Rect box;
+    std::vector<int> labels;
+    int pixels = 0;
+  };
+  std::vector<Group> groups;
+  // Specks far below the minimum cannot make a candidate alone; dropping them first keeps the
+  // merge cheap and keeps scattered noise from adding up to a region.
+  const int speck = std::max(2, min_pixels / 4);
+  for (int k = 1; k < n; ++k)
+    if (stats.at<int>(k, cv::CC_STAT_AREA) >= speck)
+      groups.push_back({cv::Rect(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                               stats.at<int>(k, cv::CC_STAT_WIDTH),
+                               stats.at<int>(k, cv::CC_STAT_HEIGHT)),
+                      {k},
+                      stats.at<int>(k, cv::CC_STAT_AREA)});
+  constexpr std::size_t kMaxGroups = 400;
+  if (groups.size() > kMaxGroups) {
+    std::partial_sort(groups.begin(), groups.begin() + kMaxGroups, groups.end(),
+                      [](const Group& a, const Group& b) { return a.pixels > b.pixels; });
+    groups.resize(kMaxGroups);
+  }
+  // Merge groups whose boxes, grown by the gap, touch; repeat until nothing changes. The number of
+  // components is small after the caller's thresholds, so the quadratic pass is cheap.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < groups.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < groups.size(); ++j) {
+        const cv::Rect grown(groups[i].box.x - merge_gap_px, groups[i].box.y - merge_gap_px,
+                             groups[i].box.width + 2 * merge_gap_px,
+                             groups[i].box.height + 2 * merge_gap_px);
+        if ((grown & groups[j].box).empty()) continue;
+        groups[i].box |= groups[j].box;
+        groups[i].labels.insert(groups[i].labels.end(), groups[j].labels.begin(),
+                                groups[j].labels.end());
+        groups[i].pixels += groups[j].pixels;
+        groups.erase(groups.begin() + std::ptrdiff_t(j));
+        merged = true;
+        break;
+      }
+  }
+  std::vector<Candidate> out;
+  for (const auto& g : groups) {
+    if (g.pixels < min_pixels) continue;
+    Candidate c;
+    c.bbox = g.box;
+    c.pixel_count = g.pixels;
+    c.mask = cv::Mat1b(g.box.size(), std::uint8_t(0));
+    for (int y = 0; y < g.box.height; ++y) {
+      const int* l = labels.ptr<int>(g.box.y + y) + g.box.x;
+      for (int x = 0; x < g.box.width; ++x)
+        if (l[x] && std::find(g.labels.begin(), g.labels.end(), l[x]) != g.labels.end())
+          c.mask(y, x) = 255;
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace vigil::detect

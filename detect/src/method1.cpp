@@ -1,0 +1,156 @@
+// Method 1, Töreyin, Dedeoğlu, Çetin, "Wavelet based real-time smoke detection in video",
+// EUSIPCO 2005 (ALGORITHMS.md A.1): Collins background with adaptive threshold, decrease of the
+// spatial wavelet energy, chrominance decrease, boundary flicker (>= 8 fps), convexity, vote.
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+#include "method_base.hpp"
+#include "methods_internal.hpp"
+#include "vigil/detect/background.hpp"
+
+namespace vigil::detect {
+namespace {
+
+struct Method1Params {
+  CollinsParams background;
+  double min_pixels = 6;  // our choice: distant smoke is a few pixels (A.1 suggests ~10)
+  double merge_gap_px = 3;
+  // Step 2: smoke lowers the region's high-frequency energy against the background's, but does
+  // not erase it (an opaque object does): low < e_n / e_b < high. ALGORITHMS.md A.1 [SUG] gives
+  // 0.4-0.9; our lower bound is 0.15 because JPEG and haze already smooth distant texture.
+  double energy_ratio_low = 0.15, energy_ratio_high = 0.9;
+  // Below this background energy per 2x2 block (grey^2) the region is flat (sky, haze): the clue
+  // is undecided and counts half. Three Haar bands of 2-grey noise give ~3 per block.
+  double energy_floor_per_block = 6.0;
+  // Step 3: mean chroma saturation must fall by at least this (grey levels, |Cb|+|Cr|).
+  double chroma_drop = 2.0;
+  // Step 4: mean |second temporal difference| / 4 on the boundary, grey levels, at >= 8 fps.
+  double flicker_min = 1.5, flicker_min_fps = 8.0;
+  // Step 5: at least this many of the 10 lines cross the region once.
+  double convex_lines_min = 7;
+  // Decision: weights motion 1, energy 2, chroma 1, flicker 1, convexity 1 (A.1 [SUG]); an alarm
+  // needs the vote on `confirm_frames` consecutive frames.
+  double vote_min = 4;
+  double confirm_frames = 3;
+
+  ParamTable table() {
+    ParamTable t;
+    t.add("alpha", &background.alpha);
+    t.add("c", &background.c);
+    t.add("t0", &background.t0_grey);
+    t.add("t_min", &background.t_min_grey);
+    t.add("min_pixels", &min_pixels);
+    t.add("energy_ratio_low", &energy_ratio_low);
+    t.add("energy_ratio_high", &energy_ratio_high);
+    t.add("energy_floor", &energy_floor_per_block);
+    t.add("chroma_drop", &chroma_drop);
+    t.add("flicker_min", &flicker_min);
+    t.add("convex_lines_min", &convex_lines_min);
+    t.add("vote_min", &vote_min);
+    t.add("confirm_frames", &confirm_frames);
+    return t;
+  }
+};
+
+class Method1 final : public MethodBase {
+ public:
+  Method1(const DetectorConfig& config, const SceneMaps& maps, const Method1Params& p)
+      : MethodBase(config, maps, true), p_(p), background_(p.background) {}
+
+ private:
+  std::vector<Candidate> find_candidates(const FrameInput& in) override {
+    if (!previous_.empty()) {
+      std::swap(before_previous_, previous_);
+      std::swap(previous_, current_);
+    }
+    in.luma.copyTo(current_);
+    if (previous_.empty()) {
+      previous_ = current_.clone();
+      before_previous_ = current_.clone();
+    }
+    background_.apply(in.luma, threshold_scale(), foreground_);
+    // The chroma background follows the luminance background's update rule (stationary pixels).
+    if (chroma_background_.empty()) in.chroma_saturation.convertTo(chroma_background_, CV_32F);
+    cv::bitwise_not(foreground_, not_foreground_);
+    cv::accumulateWeighted(in.chroma_saturation, chroma_background_, 1 - p_.background.alpha,
+                           not_foreground_);
+    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px));
+  }
+
+  Verdict judge(const Candidate& c, const Track&, const FrameInput& in) override {
+    Verdict v;
+    v.stages = stage::motion;
+    double vote = 1;  // motion
+    const double e_n = wavelet_energy(in.luma, c.bbox, c.mask);
+    const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask);
+    const int blocks = wavelet_blocks(c.bbox, c.mask);
+    if (e_b < p_.energy_floor_per_block * blocks) {
+      vote += 1;  // flat background: undecided, half the weight
+    } else {
+      const double ratio = e_n / e_b;
+      if (ratio > p_.energy_ratio_low && ratio < p_.energy_ratio_high) {
+        vote += 2;
+        v.stages |= stage::energy;
+      }
+    }
+    const double chroma_now = cv::mean(in.chroma_saturation(c.bbox), c.mask)[0];
+    const double chroma_bg = cv::mean(chroma_background_(c.bbox), c.mask)[0];
+    if (chroma_now < chroma_bg - p_.chroma_drop) {
+      vote += 1;
+      v.stages |= stage::chroma;
+    }
+    if (in.fps >= p_.flicker_min_fps && boundary_flicker(c) > p_.flicker_min) {
+      vote += 1;
+      v.stages |= stage::flicker;
+    }
+    if (convex_lines(c.mask) >= p_.convex_lines_min) {
+      vote += 1;
+      v.stages |= stage::convex;
+    }
+    v.score = vote;
+    v.pass = vote >= p_.vote_min;
+    if (v.pass) v.stages |= stage::vote;
+    return v;
+  }
+
+  // A.1 step 4: high band of the half-band filter {-1/4, 1/2, -1/4} along time, on the region's
+  // boundary pixels.
+  double boundary_flicker(const Candidate& c) const {
+    cv::Mat1b inner;
+    cv::erode(c.mask, inner, cv::Mat());
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < c.mask.rows; ++y)
+      for (int x = 0; x < c.mask.cols; ++x) {
+        if (!c.mask(y, x) || inner(y, x)) continue;
+        const int u = c.bbox.x + x, v = c.bbox.y + y;
+        sum += std::abs(-0.25 * current_(v, u) + 0.5 * previous_(v, u) -
+                        0.25 * before_previous_(v, u));
+        ++n;
+      }
+    return n ? sum / n : 0.0;
+  }
+
+  int confirm_frames() const override { return int(p_.confirm_frames); }
+
+  Method1Params p_;
+  CollinsBackground background_;
+  cv::Mat1b foreground_, not_foreground_, current_, previous_, before_previous_;
+  cv::Mat1f chroma_background_;
+};
+
+}  // namespace
+
+std::unique_ptr<Detector> make_method1(const DetectorConfig& config, const SceneMaps& maps) {
+  Method1Params p;
+  p.table().apply(config.overrides);
+  return std::make_unique<Method1>(config, maps, p);
+}
+
+std::vector<std::pair<std::string, double>> method1_parameters() {
+  Method1Params p;
+  return p.table().values();
+}
+
+}  // namespace vigil::detect

@@ -1,0 +1,135 @@
+// Method 2, Fernández-Berni, Carmona-Galán, Carranza-González, "A vision-based monitoring system
+// for very early automatic detection of forest fires", FIVA 2008 (ALGORITHMS.md A.2): binning,
+// the blue channel against a reference, persistence, a growth constraint and a limit on the
+// number of connected components. No input blur in the adaptive variant (§5, as in the paper).
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "method_base.hpp"
+#include "methods_internal.hpp"
+
+namespace vigil::detect {
+namespace {
+
+struct Method2Params {
+  // Our choice: 4x4-pixel bins. The paper's sensor binned a low-resolution image; on 1080p mast
+  // frames a plume at 10 km is only a few pixels wide and larger bins dilute it below the noise.
+  double bin_px = 4;
+  double reference_alpha = 0.95;  // reference update per evaluation, inactive bins only (A.2)
+  double blue_rise_grey = 4;      // active: bin's blue mean above the reference by this
+  double persistence_s = 5;       // a bin must stay active this long (A.2: P = 5 s)
+  // Growth between an evaluation and the one growth_window_s earlier: 0 <= dA <= 50 % + 2 bins.
+  double growth_window_s = 5, growth_fraction_max = 0.5, growth_bins_extra = 2;
+  double components_max = 3;        // real incipient smoke is a few compact blobs
+  double active_fraction_max = 0.2;  // more than 20 % of the image active: illumination
+  double min_bins = 2;
+
+  ParamTable table() {
+    ParamTable t;
+    t.add("bin_px", &bin_px);
+    t.add("reference_alpha", &reference_alpha);
+    t.add("blue_rise", &blue_rise_grey);
+    t.add("persistence_s", &persistence_s);
+    t.add("growth_fraction_max", &growth_fraction_max);
+    t.add("components_max", &components_max);
+    t.add("min_bins", &min_bins);
+    return t;
+  }
+};
+
+class Method2 final : public MethodBase {
+ public:
+  Method2(const DetectorConfig& config, const SceneMaps& maps, const Method2Params& p)
+      : MethodBase(config, maps, false), p_(p), bin_(std::max(1, int(p.bin_px))) {}
+
+ private:
+  std::vector<Candidate> find_candidates(const FrameInput& in) override {
+    const cv::Size bins(in.bgr.cols / bin_, in.bgr.rows / bin_);
+    cv::extractChannel(in.bgr, blue_, 0);
+    cv::resize(blue_(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)), binned_, bins, 0, 0,
+               cv::INTER_AREA);
+    if (reference_.empty()) {
+      binned_.convertTo(reference_, CV_32F);
+      active_since_ = cv::Mat1f(bins, NAN);
+      // The motion threshold's per-pixel scale (§5), averaged over each bin, computed once.
+      cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
+                 bin_scale_, bins, 0, 0, cv::INTER_AREA);
+    }
+    persistent_.create(bins);
+    const float a = float(p_.reference_alpha);
+    int active_bins = 0;
+    for (int v = 0; v < bins.height; ++v)
+      for (int u = 0; u < bins.width; ++u) {
+        const float b = binned_(v, u);
+        float& ref = reference_(v, u);
+        const bool active = b - ref > p_.blue_rise_grey * bin_scale_(v, u);
+        float& since = active_since_(v, u);
+        if (active) {
+          ++active_bins;
+          if (std::isnan(since)) since = float(in.t_s);
+        } else {
+          since = NAN;
+          ref = a * ref + (1 - a) * b;
+        }
+        persistent_(v, u) = active && in.t_s - since >= p_.persistence_s ? 255 : 0;
+      }
+    illumination_ = active_bins > p_.active_fraction_max * bins.area();
+    std::vector<Candidate> cells = candidates_of(persistent_, int(p_.min_bins), 1);
+    components_ = int(cells.size());
+    // Bins back to frame pixels.
+    std::vector<Candidate> out;
+    for (auto& cell : cells) {
+      Candidate c;
+      c.bbox = cv::Rect(cell.bbox.x * bin_, cell.bbox.y * bin_, cell.bbox.width * bin_,
+                        cell.bbox.height * bin_);
+      cv::resize(cell.mask, c.mask, c.bbox.size(), 0, 0, cv::INTER_NEAREST);
+      c.pixel_count = cell.pixel_count * bin_ * bin_;
+      out.push_back(std::move(c));
+    }
+    return out;
+  }
+
+  Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) override {
+    Verdict v;
+    v.stages = stage::motion | stage::blue | stage::persistence;
+    const double bins_now = double(c.pixel_count) / (bin_ * bin_);
+    const Observation* before = track.before(in.t_s, p_.growth_window_s);
+    bool growth_ok = false;
+    if (before) {
+      const double bins_before = double(before->pixel_count) / (bin_ * bin_);
+      const double growth = bins_now - bins_before;
+      growth_ok = growth >= 0 && growth <= p_.growth_fraction_max * bins_before + p_.growth_bins_extra;
+    }
+    const bool components_ok = !illumination_ && components_ >= 1 && components_ <= p_.components_max;
+    v.stages |= (growth_ok ? stage::bin_growth : 0) | (components_ok ? stage::components : 0);
+    v.pass = growth_ok && components_ok;
+    v.score = bins_now;
+    return v;
+  }
+
+  int confirm_frames() const override { return 1; }  // persistence is the confirmation
+
+  Method2Params p_;
+  int bin_;
+  cv::Mat1b blue_, binned_, persistent_;
+  cv::Mat1f reference_, active_since_, bin_scale_;
+  bool illumination_ = false;
+  int components_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Detector> make_method2(const DetectorConfig& config, const SceneMaps& maps) {
+  Method2Params p;
+  p.table().apply(config.overrides);
+  return std::make_unique<Method2>(config, maps, p);
+}
+
+std::vector<std::pair<std::string, double>> method2_parameters() {
+  Method2Params p;
+  return p.table().values();
+}
+
+}  // namespace vigil::detect

@@ -1,0 +1,197 @@
+// Method 3, Jakovčević, Stipaničev, Krstinić, "Visual spatial-context based wildfire smoke
+// sensor", Machine Vision and Applications 24(4), 2013 (ALGORITHMS.md A.3): spatial context
+// (sky / water / land), slow motion, colour against a smoke colour model, wavelet texture,
+// dynamics over frames, fused by the context's rule.
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "method_base.hpp"
+#include "methods_internal.hpp"
+#include "vigil/detect/background.hpp"
+
+namespace vigil::detect {
+namespace {
+
+enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
+
+struct Method3Params {
+  CollinsParams background{0.95, 0.995, 5.0, 6.0, 3.0, 60.0, true};  // A.3: slow background
+  double min_pixels = 6;
+  double merge_gap_px = 3;
+  // Colour: the fallback smoke model of A.3 [SUG] — greyish and mid-bright: HSI saturation below
+  // 0.25, |R - G| and |G - B| below 25, intensity in (80, 230); at least this fraction of the
+  // region's pixels must match.
+  double colour_fraction_min = 0.5;
+  double saturation_max = 0.25, channel_spread_max = 25, intensity_min = 80, intensity_max = 230;
+  // Texture: e_n / e_b below this (A.1 energy decrease); flat backgrounds (sky) are undecided and
+  // pass, as the texture clue carries no information there.
+  double energy_ratio_max = 0.9, energy_floor_per_block = 6.0;
+  // Dynamics over the last observations: area not shrinking below 90 % in at least 3 of the last
+  // 4 steps, centroid not sinking by more than 2 px, top not sinking by more than 1 px.
+  double dynamics_steps = 4, dynamics_growing_min = 3;
+  double shrink_tolerance = 0.9, centroid_sink_px = 2, top_sink_px = 1;
+  // Sky candidates must touch land within this many pixels below them (smoke rises from terrain).
+  double silhouette_gap_px = 3;
+  // Standard variant: the image segmentation's sky ends at the first vertical luminance step
+  // above this (grey levels, 3 rows apart) from the top; redone every this many seconds.
+  double sky_edge_grey = 10, segmentation_period_s = 60;
+  double confirm_frames = 2;
+
+  ParamTable table() {
+    ParamTable t;
+    t.add("alpha", &background.alpha);
+    t.add("c", &background.c);
+    t.add("t0", &background.t0_grey);
+    t.add("t_min", &background.t_min_grey);
+    t.add("min_pixels", &min_pixels);
+    t.add("colour_fraction_min", &colour_fraction_min);
+    t.add("saturation_max", &saturation_max);
+    t.add("intensity_min", &intensity_min);
+    t.add("energy_ratio_max", &energy_ratio_max);
+    t.add("dynamics_growing_min", &dynamics_growing_min);
+    t.add("sky_edge", &sky_edge_grey);
+    t.add("confirm_frames", &confirm_frames);
+    return t;
+  }
+};
+
+class Method3 final : public MethodBase {
+ public:
+  Method3(const DetectorConfig& config, const SceneMaps& maps, const Method3Params& p)
+      : MethodBase(config, maps, true), p_(p), background_(p.background) {
+    if (adaptive()) {
+      // The context from the maps: no terrain hit (sky, beyond the DEM) = sky; water = water.
+      context_ = cv::Mat1b(maps.pixel_class.size());
+      for (int v = 0; v < context_.rows; ++v)
+        for (int u = 0; u < context_.cols; ++u) {
+          const std::uint8_t c = maps.pixel_class(v, u);
+          context_(v, u) = c == 0 ? kLand : c == 3 ? kWater : kSky;
+        }
+      water_ = context_ == kWater;
+      if (cv::countNonZero(water_) == 0) water_.release();
+    }
+  }
+
+ private:
+  // The standard variant's context from the image: per column, sky from the top down to the
+  // first strong vertical luminance step (the skyline); water is not told from land.
+  void segment(const cv::Mat1b& luma) {
+    context_.create(luma.size());
+    context_.setTo(kLand);
+    cv::Mat1b smooth;
+    cv::blur(luma, smooth, cv::Size(5, 1));
+    for (int u = 0; u < luma.cols; ++u)
+      for (int v = 0; v + 3 < luma.rows; ++v) {
+        if (std::abs(int(smooth(v + 3, u)) - int(smooth(v, u))) > p_.sky_edge_grey) break;
+        context_(v, u) = kSky;
+      }
+  }
+
+  std::vector<Candidate> find_candidates(const FrameInput& in) override {
+    if (!adaptive() && (context_.empty() || in.t_s - segmented_t_s_ >= p_.segmentation_period_s)) {
+      segment(in.luma);
+      segmented_t_s_ = in.t_s;
+    }
+    background_.apply(in.luma, threshold_scale(), foreground_);
+    // Water is a false-alarm source (glitter), masked before labelling.
+    if (!water_.empty()) foreground_.setTo(0, water_);
+    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px));
+  }
+
+  double colour_fraction(const Candidate& c, const cv::Mat& bgr) const {
+    int match = 0;
+    for (int y = 0; y < c.mask.rows; ++y) {
+      const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(c.bbox.y + y) + c.bbox.x;
+      for (int x = 0; x < c.mask.cols; ++x) {
+        if (!c.mask(y, x)) continue;
+        const int b = row[x][0], g = row[x][1], r = row[x][2];
+        const double intensity = (r + g + b) / 3.0;
+        const double saturation = intensity > 0 ? 1.0 - std::min({r, g, b}) / intensity : 0.0;
+        match += saturation < p_.saturation_max && std::abs(r - g) < p_.channel_spread_max &&
+                 std::abs(g - b) < p_.channel_spread_max && intensity > p_.intensity_min &&
+                 intensity < p_.intensity_max;
+      }
+    }
+    return double(match) / std::max(c.pixel_count, 1);
+  }
+
+  bool dynamics(const Track& track) const {
+    const auto& h = track.history;  // this frame's observation is recorded after judging
+    const std::size_t steps = std::size_t(p_.dynamics_steps);
+    if (h.size() < steps) return false;
+    int growing = 0;
+    for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k)
+      growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;
+    const auto& old = h[h.size() - steps];
+    const auto& now = h.back();
+    return growing >= p_.dynamics_growing_min - 1 &&
+           now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
+           now.top_y <= old.top_y + p_.top_sink_px;
+  }
+
+  // Majority context of the region's pixels.
+  Context context_of(const Candidate& c) const {
+    int counts[3] = {0, 0, 0};
+    for (int y = 0; y < c.mask.rows; ++y)
+      for (int x = 0; x < c.mask.cols; ++x)
+        if (c.mask(y, x)) ++counts[context_(c.bbox.y + y, c.bbox.x + x)];
+    if (counts[kWater] > counts[kLand] && counts[kWater] > counts[kSky]) return kWater;
+    return counts[kSky] > counts[kLand] ? kSky : kLand;
+  }
+
+  bool touches_land_below(const Candidate& c) const {
+    const int gap = int(p_.silhouette_gap_px);
+    for (int x = 0; x < c.mask.cols; ++x)
+      for (int y = c.mask.rows - 1; y >= 0; --y) {
+        if (!c.mask(y, x)) continue;
+        const int u = c.bbox.x + x;
+        for (int v = c.bbox.y + y; v <= std::min(c.bbox.y + y + gap, context_.rows - 1); ++v)
+          if (context_(v, u) == kLand) return true;
+        break;
+      }
+    return false;
+  }
+
+  Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) override {
+    Verdict v;
+    v.stages = stage::motion;
+    const Context where = context_of(c);
+    const bool colour = colour_fraction(c, in.bgr) >= p_.colour_fraction_min;
+    const double e_n = wavelet_energy(in.luma, c.bbox, c.mask);
+    const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask);
+    const bool flat = e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask);
+    const bool texture = flat || e_n / e_b < p_.energy_ratio_max;
+    const bool dynamic = dynamics(track);
+    const bool context_ok =
+        where == kLand || (where == kSky && touches_land_below(c));  // water: rejected
+    v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
+                (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
+    v.score = colour + texture + dynamic + context_ok;
+    v.pass = colour && texture && dynamic && context_ok;
+    return v;
+  }
+
+  int confirm_frames() const override { return int(p_.confirm_frames); }
+
+  Method3Params p_;
+  CollinsBackground background_;
+  cv::Mat1b context_, water_, foreground_;
+  double segmented_t_s_ = -1e300;
+};
+
+}  // namespace
+
+std::unique_ptr<Detector> make_method3(const DetectorConfig& config, const SceneMaps& maps) {
+  Method3Params p;
+  p.table().apply(config.overrides);
+  return std::make_unique<Method3>(config, maps, p);
+}
+
+std::vector<std::pair<std::string, double>> method3_parameters() {
+  Method3Params p;
+  return p.table().values();
+}
+
+}  // namespace vigil::detect

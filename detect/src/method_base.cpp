@@ -1,0 +1,120 @@
+#include "method_base.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace vigil::detect {
+
+MethodBase::MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed)
+    : name_(std::string(to_string(config.method)) + "-" + to_string(config.variant)),
+      adaptive_(config.variant == Variant::adaptive),
+      blur_allowed_(blur_allowed),
+      config_(config),
+      maps_(maps) {
+  if (!adaptive_) config_.adaptations = AdaptationSwitches::none();
+  if (adaptive_ && maps.empty())
+    throw std::invalid_argument(
+        name_ + ": the adaptive variant needs the preset's maps (class, distance, coverage, fri); "
+                "none were given. Build them with `vigil maps build` and `vigil risk build`, or "
+                "run the standard variant");
+  if (adaptive_ && config_.adaptations.fri && maps.fri.empty())
+    throw std::invalid_argument(name_ +
+                                ": the FRI adaptation needs the preset's fire risk layer; run "
+                                "`vigil risk build`, or switch the fri adaptation off");
+  if (!maps.empty()) start(maps.pixel_class.size());
+}
+
+void MethodBase::start(cv::Size frame_size) {
+  validate_maps(maps_, frame_size);
+  frame_size_ = frame_size;
+  // §5: the per-pixel parameters are computed once per preset, never per frame.
+  parameter_maps_ = build_parameter_maps(maps_, frame_size, config_.adaptations,
+                                         config_.adaptation_params, blur_allowed_);
+}
+
+FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw std::invalid_argument(name_ + ": frames must be 8-bit, 3-channel BGR");
+  if (frame_size_.empty()) start(bgr.size());
+  if (bgr.size() != frame_size_)
+    throw std::invalid_argument(name_ + ": frame of " + std::to_string(bgr.cols) + "x" +
+                                std::to_string(bgr.rows) + ", expected " +
+                                std::to_string(frame_size_.width) + "x" +
+                                std::to_string(frame_size_.height));
+  if (frames_ > 0 && !(t_s > last_t_s_))
+    throw std::invalid_argument(name_ + ": frame times must increase");
+  if (frames_ > 0) {
+    // A running estimate of the frame rate (flicker needs >= 8 fps).
+    const double rate = 1.0 / (t_s - last_t_s_);
+    fps_ = frames_ == 1 ? rate : 0.8 * fps_ + 0.2 * rate;
+  }
+  ++frames_;
+  last_t_s_ = t_s;
+
+  luma_and_chroma(bgr, luma_, chroma_);
+  if (parameter_maps_.blur_active) {
+    // §5: near terrain blurred horizontally, so swaying vegetation averages out.
+    variable_horizontal_box(luma_, parameter_maps_.blur_radius_px, blurred_);
+    std::swap(luma_, blurred_);
+  }
+  const FrameInput in{bgr, luma_, chroma_, t_s, fps_};
+  std::vector<Candidate> candidates = find_candidates(in);
+  std::vector<cv::Rect> boxes;
+  for (const auto& c : candidates)
+    boxes.push_back(c.bbox);
+  const std::vector<Track*> tracks = tracker_.associate(boxes);
+
+  const auto& on = config_.adaptations;
+  const auto& params = config_.adaptation_params;
+  FrameResult out;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    Candidate& c = candidates[i];
+    Track& track = *tracks[i];
+    Region r;
+    r.track_id = track.id;
+    r.bbox = c.bbox;
+    r.pixel_count = c.pixel_count;
+    r.mask = std::move(c.mask);
+    const bool measured = measure_region(maps_, r);
+    const Candidate view{r.bbox, r.mask, r.pixel_count};
+    const Verdict verdict = judge(view, track, in);
+    r.stages_passed = verdict.stages;
+    r.score = verdict.score;
+    bool rules = true;
+    // §5 rules. A region with no ground pixel (all sky) has no area and no risk: it fails them.
+    if (on.min_area) {
+      const bool ok = measured && passes_min_area(r);
+      r.stages_passed |= ok ? stage::min_area : 0;
+      rules &= ok;
+    }
+    if (on.growth) {
+      const Observation* before = track.before(t_s, params.growth_window_s);
+      const bool ok =
+          measured && (!before || passes_growth(r.area_min_m2, before->area_m2, t_s - before->t_s));
+      r.stages_passed |= ok ? stage::growth : 0;
+      rules &= ok;
+    }
+    if (on.fri) {
+      const bool ok = measured && passes_fri(r, params);
+      r.stages_passed |= ok ? stage::fri : 0;
+      rules &= ok;
+    }
+    double centroid_y = 0;
+    for (int y = 0; y < r.mask.rows; ++y)
+      centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
+    track.record({t_s, r.pixel_count, r.area_min_m2, centroid_y / std::max(r.pixel_count, 1),
+                  r.bbox.y});
+    track.passes = verdict.pass && rules ? track.passes + 1 : 0;
+    if (track.passes >= confirm_frames()) {
+      r.stages_passed |= stage::confirmed;
+      track.alarmed = true;
+    }
+    // Once confirmed, a track stays an alarm while its region is seen and keeps the map rules:
+    // the method's clues flicker frame to frame on a plume that is still there.
+    r.alarm = track.alarmed && rules;
+    out.regions.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace vigil::detect

@@ -1,0 +1,61 @@
+#pragma once
+// What the three methods share: frame checks, the adaptive variant's parameter maps and input
+// blur, tracking, the §5 region rules and the confirmation over frames.
+
+#include <string>
+#include <vector>
+
+#include "vigil/detect/adaptation.hpp"
+#include "vigil/detect/image_ops.hpp"
+#include "vigil/detect/methods.hpp"
+#include "vigil/detect/tracker.hpp"
+
+namespace vigil::detect {
+
+struct FrameInput {
+  const cv::Mat& bgr;
+  const cv::Mat1b& luma;  // blurred by distance in the adaptive variant (Methods 1 and 3)
+  const cv::Mat1b& chroma_saturation;
+  double t_s;
+  double fps;  // estimated from the frame times
+};
+
+struct Verdict {
+  std::uint32_t stages = 0;
+  bool pass = false;
+  double score = 0;
+};
+
+class MethodBase : public Detector {
+ public:
+  std::string name() const final { return name_; }
+  FrameResult process(const cv::Mat& bgr, double t_s) final;
+
+ protected:
+  // blur_allowed: false for Method 2 (§5: the blur is not applied to it, as in the paper).
+  MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed);
+  virtual std::vector<Candidate> find_candidates(const FrameInput& in) = 0;
+  virtual Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) = 0;
+  // How many consecutive passing frames make an alarm.
+  virtual int confirm_frames() const = 0;
+
+  bool adaptive() const { return adaptive_; }
+  const SceneMaps& maps() const { return maps_; }
+  const cv::Mat1f& threshold_scale() const { return parameter_maps_.threshold_scale; }
+
+ private:
+  void start(cv::Size frame_size);
+
+  std::string name_;
+  bool adaptive_, blur_allowed_;
+  DetectorConfig config_;
+  SceneMaps maps_;
+  ParameterMaps parameter_maps_;
+  cv::Size frame_size_;
+  Tracker tracker_;
+  cv::Mat1b luma_, chroma_, blurred_;
+  double last_t_s_ = 0, fps_ = 0;
+  int frames_ = 0;
+};
+
+}  // namespace vigil::detect

@@ -1,0 +1,48 @@
+#include <stdexcept>
+
+#include "methods_internal.hpp"
+
+namespace vigil::detect {
+
+const char* to_string(Method m) {
+  switch (m) {
+    case Method::m1: return "m1";
+    case Method::m2: return "m2";
+    case Method::m3: return "m3";
+  }
+  return "?";
+}
+
+const char* to_string(Variant v) { return v == Variant::standard ? "standard" : "adaptive"; }
+
+Method parse_method(const std::string& name) {
+  for (Method m : {Method::m1, Method::m2, Method::m3})
+    if (name == to_string(m)) return m;
+  throw std::invalid_argument("method must be m1, m2 or m3, not '" + name + "'");
+}
+
+Variant parse_variant(const std::string& name) {
+  for (Variant v : {Variant::standard, Variant::adaptive})
+    if (name == to_string(v)) return v;
+  throw std::invalid_argument("variant must be standard or adaptive, not '" + name + "'");
+}
+
+std::unique_ptr<Detector> make_detector(const DetectorConfig& config, const SceneMaps& maps) {
+  switch (config.method) {
+    case Method::m1: return make_method1(config, maps);
+    case Method::m2: return make_method2(config, maps);
+    case Method::m3: return make_method3(config, maps);
+  }
+  throw std::invalid_argument("unknown method");
+}
+
+std::vector<std::pair<std::string, double>> method_parameters(Method method) {
+  switch (method) {
+    case Method::m1: return method1_parameters();
+    case Method::m2: return method2_parameters();
+    case Method::m3: return method3_parameters();
+  }
+  return {};
+}
+
+}  // namespace vigil::detect
