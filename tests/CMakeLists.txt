@@ -52,3 +52,7 @@ add_dependencies(test_eval vigil)
 vigil_test(test_sim sim/test_scene.cpp sim/test_suite_cli.cpp)
 target_link_libraries(test_sim PRIVATE vigil_sim opencv_imgproc nlohmann_json::nlohmann_json)
 add_dependencies(test_sim vigil)
+
+vigil_test(test_detect detect/test_adaptation.cpp detect/test_methods.cpp)
+target_include_directories(test_detect PRIVATE detect)
+target_link_libraries(test_detect PRIVATE vigil_detect opencv_imgproc)

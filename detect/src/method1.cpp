@@ -16,6 +16,8 @@ struct Method1Params {
   CollinsParams background;
   double min_pixels = 6;  // our choice: distant smoke is a few pixels (A.1 suggests ~10)
   double merge_gap_px = 3;
+  // Regions flatter than this are edges shifted by mast shake or glitter lines (our choice).
+  double min_height_px = 3;
   // Step 2: smoke lowers the region's high-frequency energy against the background's, but does
   // not erase it (an opaque object does): low < e_n / e_b < high. ALGORITHMS.md A.1 [SUG] gives
   // 0.4-0.9; our lower bound is 0.15 because JPEG and haze already smooth distant texture.
@@ -48,6 +50,7 @@ struct Method1Params {
     t.add("flicker_min", &flicker_min);
     t.add("convex_lines_min", &convex_lines_min);
     t.add("vote_min", &vote_min);
+    t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -109,7 +112,7 @@ class Method1 final : public MethodBase {
       v.stages |= stage::convex;
     }
     v.score = vote;
-    v.pass = vote >= p_.vote_min;
+    v.pass = vote >= p_.vote_min && c.bbox.height >= p_.min_height_px;
     if (v.pass) v.stages |= stage::vote;
     return v;
   }

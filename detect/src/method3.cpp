@@ -32,6 +32,12 @@ struct Method3Params {
   // 4 steps, centroid not sinking by more than 2 px, top not sinking by more than 1 px.
   double dynamics_steps = 4, dynamics_growing_min = 3;
   double shrink_tolerance = 0.9, centroid_sink_px = 2, top_sink_px = 1;
+  // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
+  // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
+  double growth_span_s = 8;
+  // Regions flatter than this are edges shifted by mast shake or glitter lines, not a plume that
+  // rises (our choice).
+  double min_height_px = 3;
   // Sky candidates must touch land within this many pixels below them (smoke rises from terrain).
   double silhouette_gap_px = 3;
   // Standard variant: the image segmentation's sky ends at the first vertical luminance step
@@ -52,6 +58,8 @@ struct Method3Params {
     t.add("energy_ratio_max", &energy_ratio_max);
     t.add("dynamics_growing_min", &dynamics_growing_min);
     t.add("sky_edge", &sky_edge_grey);
+    t.add("growth_span_s", &growth_span_s);
+    t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -126,7 +134,9 @@ class Method3 final : public MethodBase {
       growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;
     const auto& old = h[h.size() - steps];
     const auto& now = h.back();
-    return growing >= p_.dynamics_growing_min - 1 &&
+    const Observation* span = track.before(now.t_s, p_.growth_span_s);
+    const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y < span->top_y);
+    return grew && growing >= p_.dynamics_growing_min - 1 &&
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
            now.top_y <= old.top_y + p_.top_sink_px;
   }
@@ -169,7 +179,7 @@ class Method3 final : public MethodBase {
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;
-    v.pass = colour && texture && dynamic && context_ok;
+    v.pass = colour && texture && dynamic && context_ok && c.bbox.height >= p_.min_height_px;
     return v;
   }
 

@@ -1,0 +1,230 @@
+// The §5 adaptations and the shared image measurements, on frames and maps built in code.
+#include <catch2/catch.hpp>
+
+#include "expect_error.hpp"
+#include "scenes.hpp"
+#include "vigil/detect/adaptation.hpp"
+#include "vigil/detect/background.hpp"
+#include "vigil/detect/image_ops.hpp"
+
+using namespace vigil::detect;
+using vigil::test::flat_maps;
+
+namespace {
+
+Region square_region(int side_px) {
+  Region r;
+  r.bbox = {10, 10, side_px, side_px};
+  r.mask = cv::Mat1b(side_px, side_px, 255);
+  r.pixel_count = side_px * side_px;
+  return r;
+}
+
+// Frames of a static scene, then the same with a weak brightening of `step` grey levels.
+cv::Mat1b foreground_after_step(const cv::Mat1f& scale, double step) {
+  const cv::Size size = scale.size();
+  CollinsBackground background({0.9, 0.995, 5.0, 6.0, 3.0, 60.0, true});
+  cv::Mat1b fg;
+  for (int k = 0; k < 60; ++k)
+    background.apply(cv::Mat1b(size, 100), scale, fg);  // T settles at its 3-grey floor
+  background.apply(cv::Mat1b(size, std::uint8_t(100 + step)), scale, fg);
+  return fg;
+}
+
+}  // namespace
+
+TEST_CASE("the motion threshold: the same weak motion is found far and not near", "[detect]") {
+  const cv::Size size(100, 20);
+  const auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, {}, true);
+  CHECK(p.threshold_scale(0, 0) == Approx(1.10));   // nearest: +10 %
+  CHECK(p.threshold_scale(0, 99) == Approx(0.90));  // farthest: -10 %
+  // T = 3 grey: a 3-grey step is above 0.9 T (far) and below 1.1 T (near).
+  const cv::Mat1b fg = foreground_after_step(p.threshold_scale, 3.0);
+  CHECK(fg(10, 95) == 255);
+  CHECK(fg(10, 5) == 0);
+  // Without the adaptation neither side differs: the scale is one everywhere.
+  AdaptationSwitches off = AdaptationSwitches::none();
+  const ParameterMaps flat = build_parameter_maps(maps, size, off, {}, true);
+  CHECK(cv::countNonZero(flat.threshold_scale != 1.0f) == 0);
+  CHECK_FALSE(flat.blur_active);
+}
+
+TEST_CASE("the distance blur attenuates near horizontal jitter and keeps a rising plume",
+          "[detect]") {
+  const cv::Size size(200, 120);
+  auto maps = flat_maps(size, 1.0);
+  // Bottom half near (300 m), top half far (12 km).
+  maps.distance_m.rowRange(0, 60).setTo(12000.0f);
+  maps.distance_m.rowRange(60, 120).setTo(300.0f);
+  AdaptationParams params;
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, params, true);
+  REQUIRE(p.blur_active);
+  CHECK(p.blur_radius_px(100, 100) == 4);  // L = 9 px at the reference (nearest) distance
+  CHECK(p.blur_radius_px(10, 100) == 0);   // 9 * 300 / 12000 < 1: no blur far away
+
+  // Near vegetation: 2-px vertical stripes swaying by one pixel.
+  auto stripes = [&](int shift) {
+    cv::Mat1b img(size, 60);
+    for (int u = 0; u < size.width; ++u)
+      if (((u + shift) / 2) % 2) img.col(u).setTo(140);
+    return img;
+  };
+  // A plume edge in the near half rising by one row.
+  auto plume = [&](int top) {
+    cv::Mat1b img(size, 60);
+    img(cv::Rect(80, top, 40, 110 - top)).setTo(160);
+    return img;
+  };
+  auto motion_energy = [&](const cv::Mat1b& a, const cv::Mat1b& b, bool blur) {
+    cv::Mat1b ba = a, bb = b;
+    if (blur) {
+      variable_horizontal_box(a, p.blur_radius_px, ba);
+      variable_horizontal_box(b, p.blur_radius_px, bb);
+    }
+    cv::Mat1b diff;
+    cv::absdiff(ba, bb, diff);
+    return cv::sum(diff.rowRange(60, 120))[0];
+  };
+  const double sway = motion_energy(stripes(0), stripes(1), false);
+  const double sway_blurred = motion_energy(stripes(0), stripes(1), true);
+  CHECK(sway_blurred < 0.3 * sway);
+  const double rise = motion_energy(plume(70), plume(69), false);
+  const double rise_blurred = motion_energy(plume(70), plume(69), true);
+  CHECK(rise_blurred > 0.8 * rise);
+}
+
+TEST_CASE("variable_horizontal_box is a mean over each pixel's own window", "[detect]") {
+  cv::Mat1b in(1, 6);
+  in << 0, 10, 20, 30, 40, 50;
+  cv::Mat1b radius(1, 6);
+  radius << 0, 1, 2, 0, 1, 5;
+  cv::Mat1b out;
+  variable_horizontal_box(in, radius, out);
+  CHECK(out(0, 0) == 0);
+  CHECK(out(0, 1) == 10);  // (0 + 10 + 20) / 3
+  CHECK(out(0, 2) == 20);  // (0 .. 40) / 5
+  CHECK(out(0, 3) == 30);
+  CHECK(out(0, 4) == 40);
+  CHECK(out(0, 5) == 25);  // clamped window: all six
+}
+
+TEST_CASE("wavelet energy falls under a translucent overlay, vanishes under an opaque one",
+          "[detect]") {
+  const cv::Mat bg = vigil::test::textured_background({128, 128});
+  cv::Mat1b luma, chroma;
+  luma_and_chroma(bg, luma, chroma);
+  // Fine texture so the Haar bands carry energy.
+  cv::Mat1b textured = luma.clone();
+  for (int v = 0; v < 128; ++v)
+    for (int u = 0; u < 128; ++u)
+      textured(v, u) = cv::saturate_cast<uchar>(textured(v, u) + ((u + v) % 3) * 12);
+  const cv::Rect roi(32, 32, 64, 64);
+  cv::Mat1b translucent = textured.clone(), opaque = textured.clone();
+  translucent(roi).convertTo(translucent(roi), CV_8U, 0.5, 0.5 * 185);
+  opaque(roi).setTo(185);
+  const double e_b = wavelet_energy(textured, roi, {});
+  const double half = wavelet_energy(translucent, roi, {}) / e_b;
+  const double none = wavelet_energy(opaque, roi, {}) / e_b;
+  CHECK(half == Approx(0.25).margin(0.03));  // amplitude halved: energy quartered
+  CHECK(none < 0.01);
+  // Method 1's smoke band (0.15, 0.9) takes the translucent case and not the opaque one.
+  CHECK((half > 0.15 && half < 0.9));
+  CHECK_FALSE((none > 0.15 && none < 0.9));
+  CHECK(wavelet_blocks(roi, {}) == 32 * 32);
+}
+
+TEST_CASE("chroma saturation falls under grey smoke; convexity tells a disc from a ring",
+          "[detect]") {
+  const cv::Mat bg = vigil::test::textured_background({64, 64});
+  const cv::Mat smoky = vigil::test::with_plume(bg, {32, 32}, 20, 0.6);
+  cv::Mat1b y0, c0, y1, c1;
+  luma_and_chroma(bg, y0, c0);
+  luma_and_chroma(smoky, y1, c1);
+  const cv::Rect centre(26, 26, 12, 12);
+  CHECK(cv::mean(c1(centre))[0] < cv::mean(c0(centre))[0] - 5);
+
+  cv::Mat1b disc(41, 41, std::uint8_t(0)), ring(41, 41, std::uint8_t(0));
+  cv::circle(disc, {20, 20}, 20, 255, cv::FILLED);
+  cv::circle(ring, {20, 20}, 18, 255, 4);
+  CHECK(convex_lines(disc) == 10);
+  CHECK(convex_lines(ring) < 7);
+}
+
+TEST_CASE("candidates: components merge across small gaps, specks are dropped", "[detect]") {
+  cv::Mat1b fg(50, 50, std::uint8_t(0));
+  fg(cv::Rect(5, 5, 4, 4)).setTo(255);
+  fg(cv::Rect(11, 5, 4, 4)).setTo(255);  // 2 px gap: the same plume
+  fg(cv::Rect(40, 40, 1, 1)).setTo(255);
+  const auto c = candidates_of(fg, 6, 3);
+  REQUIRE(c.size() == 1);
+  CHECK(c[0].bbox == cv::Rect(5, 5, 10, 4));
+  CHECK(c[0].pixel_count == 32);
+  CHECK(cv::countNonZero(c[0].mask) == 32);
+}
+
+TEST_CASE("the §5 region rules: 30 m^2, mu +- 6 sigma growth, FRI", "[detect]") {
+  const cv::Size size(64, 64);
+  const auto maps = flat_maps(size, 2.0);  // 2 m^2 per pixel
+  Region small = square_region(3);         // 9 px: 18 m^2
+  Region large = square_region(5);         // 25 px: 50 m^2
+  REQUIRE(measure_region(maps, small));
+  REQUIRE(measure_region(maps, large));
+  CHECK(small.area_min_m2 == Approx(18));
+  CHECK_FALSE(passes_min_area(small));
+  CHECK(large.area_sum_m2 == Approx(50));
+  CHECK(passes_min_area(large));
+  // A 20 m^2 region fails and a 40 m^2 one passes at the same pixel size.
+  Region twenty = small, forty = small;
+  twenty.area_min_m2 = 20;
+  forty.area_min_m2 = 40;
+  CHECK_FALSE(passes_min_area(twenty));
+  CHECK(passes_min_area(forty));
+
+  CHECK(passes_growth(160.4, 0, 10));        // 16.04 m^2/s, the mean
+  CHECK(passes_growth(4740, 0, 10));         // 474 m^2/s: just inside mu + 6 sigma
+  CHECK_FALSE(passes_growth(10000, 0, 10));  // 1000 m^2/s
+  CHECK_FALSE(passes_growth(0, 5000, 10));   // collapsing by 500 m^2/s
+
+  AdaptationParams params;
+  CHECK(passes_fri(large, params));  // 0.6
+  auto water = flat_maps(size, 2.0, 0.0);
+  water.pixel_class.setTo(3);
+  Region over_water = square_region(5);
+  REQUIRE(measure_region(water, over_water));
+  CHECK(over_water.mean_fri == 0);
+  CHECK_FALSE(passes_fri(over_water, params));
+  // The ground point is the region's lowest pixel; all-sky regions have none.
+  CHECK(large.lat_deg.value() == 45.0);
+  CHECK(large.distance_median_m > 1000);
+  auto sky = flat_maps(size, 2.0);
+  sky.pixel_class.setTo(1);
+  Region in_sky = square_region(5);
+  CHECK_FALSE(measure_region(sky, in_sky));
+}
+
+TEST_CASE("maps with NaN or negative coverage, or of the wrong size, are rejected", "[detect]") {
+  const cv::Size size(40, 30);
+  auto maps = flat_maps(size, 2.0);
+  CHECK_NOTHROW(validate_maps(maps, size));
+  CHECK_THAT(vigil::test::message_of<std::invalid_argument>([&] { validate_maps(maps, {41, 30}); }),
+             Catch::Contains("40x30") && Catch::Contains("41x30"));
+  auto nan = maps;
+  nan.coverage_m2 = maps.coverage_m2.clone();
+  nan.coverage_m2(5, 7) = NAN;
+  CHECK_THAT(vigil::test::message_of<std::invalid_argument>([&] { validate_maps(nan, size); }),
+             Catch::Contains("coverage") && Catch::Contains("(7,5)"));
+  auto negative = maps;
+  negative.coverage_m2 = maps.coverage_m2.clone();
+  negative.pixel_class = maps.pixel_class.clone();
+  negative.pixel_class(2, 3) = 1;  // sky may have no coverage, but not a negative one
+  negative.coverage_m2(2, 3) = -1;
+  CHECK_THAT(vigil::test::message_of<std::invalid_argument>([&] { validate_maps(negative, size); }),
+             Catch::Contains("negative coverage"));
+  auto sky_nan = maps;
+  sky_nan.pixel_class = maps.pixel_class.clone();
+  sky_nan.coverage_m2 = maps.coverage_m2.clone();
+  sky_nan.pixel_class(2, 3) = 1;
+  sky_nan.coverage_m2(2, 3) = NAN;
+  CHECK_NOTHROW(validate_maps(sky_nan, size));
+}

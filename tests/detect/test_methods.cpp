@@ -1,0 +1,191 @@
+// The three methods end to end on frames built in code: what each must find and must not.
+#include <catch2/catch.hpp>
+
+#include "expect_error.hpp"
+#include "scenes.hpp"
+#include "vigil/detect/methods.hpp"
+
+using namespace vigil::detect;
+using vigil::test::flat_maps;
+
+namespace {
+
+const cv::Size kSize(320, 240);
+const cv::Point kSource(160, 150);
+
+// A plume appearing at t = 10 s with a radius of 8 px, growing by 0.5 px per second, at 1 fps.
+cv::Mat plume_frame(const cv::Mat& bg, int k, double opacity) {
+  cv::Mat frame = bg;
+  if (k >= 10) frame = vigil::test::with_plume(bg, kSource, 8 + (k - 10) / 2, opacity);
+  return vigil::test::with_noise(frame, k);
+}
+
+struct Outcome {
+  int first_alarm_frame = -1;
+  int alarm_frames = 0;
+  bool alarm_on_plume = false;  // an alarm region contains the source
+};
+
+Outcome run(Detector& detector, int frames, double opacity, bool plume = true) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  Outcome o;
+  for (int k = 0; k < frames; ++k) {
+    const cv::Mat frame = plume ? plume_frame(bg, k, opacity) : vigil::test::with_noise(bg, k);
+    const FrameResult r = detector.process(frame, double(k));
+    bool alarm = false;
+    for (const auto& region : r.regions)
+      if (region.alarm) {
+        alarm = true;
+        if (region.bbox.contains(kSource)) o.alarm_on_plume = true;
+      }
+    if (alarm && o.first_alarm_frame < 0) o.first_alarm_frame = k;
+    o.alarm_frames += alarm;
+  }
+  return o;
+}
+
+std::unique_ptr<Detector> make(Method m, Variant v, const SceneMaps& maps = {},
+                               AdaptationSwitches on = {}) {
+  DetectorConfig c;
+  c.method = m;
+  c.variant = v;
+  c.adaptations = on;
+  return make_detector(c, maps);
+}
+
+}  // namespace
+
+TEST_CASE("Method 1 finds a slowly growing translucent plume and nothing in a static scene",
+          "[detect][m1]") {
+  auto d = make(Method::m1, Variant::standard);
+  const Outcome o = run(*d, 40, 0.5);
+  CHECK(o.alarm_on_plume);
+  CHECK(o.first_alarm_frame >= 10);
+  CHECK(o.first_alarm_frame <= 20);
+  auto quiet = make(Method::m1, Variant::standard);
+  CHECK(run(*quiet, 40, 0.5, false).alarm_frames == 0);
+  CHECK(d->name() == "m1-standard");
+}
+
+TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[detect][m3]") {
+  auto d = make(Method::m3, Variant::standard);
+  const Outcome o = run(*d, 40, 0.65);
+  CHECK(o.alarm_on_plume);
+  CHECK(o.first_alarm_frame >= 10);
+  auto quiet = make(Method::m3, Variant::standard);
+  CHECK(run(*quiet, 40, 0.65, false).alarm_frames == 0);
+  // Over water (the maps' context) the same plume is never an alarm.
+  auto water = flat_maps(kSize, 2.0);
+  water.pixel_class.setTo(3);
+  auto on_water = make(Method::m3, Variant::adaptive, water);
+  CHECK(run(*on_water, 40, 0.65).alarm_frames == 0);
+}
+
+TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm",
+          "[detect][m2]") {
+  auto d = make(Method::m2, Variant::standard);
+  const Outcome o = run(*d, 40, 0.5);
+  CHECK(o.alarm_on_plume);
+  CHECK(o.first_alarm_frame >= 15);  // appears at 10 s, must stay active 5 s
+  CHECK(o.first_alarm_frame <= 30);
+
+  // Five plumes at once: more components than incipient smoke makes.
+  auto many = make(Method::m2, Variant::standard);
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  int alarms = 0;
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat frame = bg;
+    if (k >= 10)
+      for (int p = 0; p < 5; ++p)
+        frame = vigil::test::with_plume(frame, {40 + 60 * p, 60 + 30 * (p % 2)}, 4 + (k - 10) / 2,
+                                        0.5);
+    for (const auto& r : many->process(vigil::test::with_noise(frame, k), k).regions)
+      alarms += r.alarm;
+  }
+  CHECK(alarms == 0);
+}
+
+TEST_CASE("adaptive variants: 30 m^2 and FRI decide what the standard would alarm on",
+          "[detect][adaptive]") {
+  for (Method m : {Method::m1, Method::m2, Method::m3}) {
+    INFO(to_string(m));
+    const double opacity = m == Method::m3 ? 0.65 : 0.5;
+    // At 2 m^2 per pixel the plume is well above 30 m^2: found, and located.
+    auto big = make(m, Variant::adaptive, flat_maps(kSize, 2.0));
+    CHECK(run(*big, 40, opacity).alarm_on_plume);
+    // At 0.01 m^2 per pixel even the 1000-pixel plume of the end is 10 m^2: not a wildfire.
+    auto tiny = make(m, Variant::adaptive, flat_maps(kSize, 0.01));
+    CHECK(run(*tiny, 40, opacity).alarm_frames == 0);
+    // Zero fire risk under it: rejected by the FRI verification only.
+    auto no_risk = make(m, Variant::adaptive, flat_maps(kSize, 2.0, 0.0));
+    CHECK(run(*no_risk, 40, opacity).alarm_frames == 0);
+    AdaptationSwitches without_fri;
+    without_fri.fri = false;
+    auto fri_off = make(m, Variant::adaptive, flat_maps(kSize, 2.0, 0.0), without_fri);
+    CHECK(run(*fri_off, 40, opacity).alarm_on_plume);
+  }
+}
+
+TEST_CASE("alarm regions carry the map-derived measurements", "[detect][adaptive]") {
+  auto d = make(Method::m1, Variant::adaptive, flat_maps(kSize, 2.0, 0.6));
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  std::optional<Region> alarm;
+  for (int k = 0; k < 40 && !alarm; ++k)
+    for (auto& r : d->process(plume_frame(bg, k, 0.5), k).regions)
+      if (r.alarm) alarm = r;
+  REQUIRE(alarm);
+  CHECK(alarm->area_min_m2 == Approx(2.0 * alarm->pixel_count));
+  CHECK(alarm->area_sum_m2 == Approx(alarm->area_min_m2));
+  CHECK(alarm->mean_fri == Approx(0.6));
+  CHECK(alarm->lat_deg.value() == 45.0);
+  // flat_maps: distance 1 km + 9 km * u / 319 at column u.
+  const double centre_m = 1000 + 9000.0 * kSource.x / 319;
+  CHECK(alarm->distance_median_m == Approx(centre_m).margin(400));
+  CHECK((alarm->stages_passed & stage::min_area));
+  CHECK((alarm->stages_passed & stage::fri));
+  CHECK((alarm->stages_passed & stage::confirmed));
+}
+
+TEST_CASE("bad input: no maps for adaptive, wrong frames, bad maps, unknown parameters",
+          "[detect][errors]") {
+  using vigil::test::message_of;
+  CHECK_THAT(message_of<std::invalid_argument>([] { make(Method::m3, Variant::adaptive); }),
+             Catch::Contains("adaptive variant needs the preset's maps"));
+  auto no_fri = flat_maps(kSize, 2.0);
+  no_fri.fri.release();
+  CHECK_THAT(
+      message_of<std::invalid_argument>([&] { make(Method::m1, Variant::adaptive, no_fri); }),
+      Catch::Contains("fire risk layer"));
+  AdaptationSwitches without_fri;
+  without_fri.fri = false;
+  CHECK_NOTHROW(make(Method::m1, Variant::adaptive, no_fri, without_fri));
+
+  auto bad = flat_maps(kSize, 2.0);
+  bad.coverage_m2(3, 3) = NAN;
+  CHECK_THAT(message_of<std::invalid_argument>([&] { make(Method::m2, Variant::adaptive, bad); }),
+             Catch::Contains("coverage"));
+
+  auto d = make(Method::m1, Variant::standard);
+  d->process(cv::Mat(kSize, CV_8UC3, cv::Scalar::all(90)), 0.0);
+  CHECK_THAT(message_of<std::invalid_argument>(
+                 [&] { d->process(cv::Mat(cv::Size(100, 80), CV_8UC3, cv::Scalar::all(90)), 1); }),
+             Catch::Contains("100x80") && Catch::Contains("expected 320x240"));
+  CHECK_THAT(message_of<std::invalid_argument>(
+                 [&] { d->process(cv::Mat(kSize, CV_8UC1, cv::Scalar::all(90)), 1); }),
+             Catch::Contains("8-bit, 3-channel BGR"));
+  CHECK_THAT(message_of<std::invalid_argument>(
+                 [&] { d->process(cv::Mat(kSize, CV_8UC3, cv::Scalar::all(90)), 0.0); }),
+             Catch::Contains("times must increase"));
+  auto maps_sized = make(Method::m3, Variant::adaptive, flat_maps(kSize, 2.0));
+  CHECK_THAT(message_of<std::invalid_argument>([&] {
+               maps_sized->process(cv::Mat(cv::Size(160, 120), CV_8UC3, cv::Scalar::all(90)), 0);
+             }),
+             Catch::Contains("expected 320x240"));
+
+  DetectorConfig c;
+  c.overrides["no_such_thing"] = 1;
+  CHECK_THAT(message_of<std::invalid_argument>([&] { make_detector(c, {}); }),
+             Catch::Contains("unknown parameter 'no_such_thing'") && Catch::Contains("alpha"));
+  CHECK_THROWS_AS(parse_method("m4"), std::invalid_argument);
+  CHECK(method_parameters(Method::m2).size() > 3);
+}
