@@ -11,7 +11,9 @@ namespace {
 
 constexpr std::uint8_t kTerrain = 0, kSky = 1, kBeyond = 2, kWater = 3;
 
-bool has_ground(std::uint8_t c) { return c == kTerrain || c == kWater; }
+bool has_ground(std::uint8_t c) {
+  return c == kTerrain || c == kWater;
+}
 
 std::string at(int u, int v) {
   return " at pixel (" + std::to_string(u) + "," + std::to_string(v) + ")";
@@ -99,6 +101,10 @@ void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv
     const std::uint8_t* src = in.ptr(v);
     const std::uint8_t* rad = radius_px.ptr(v);
     std::uint8_t* dst = out.ptr(v);
+    if (cv::countNonZero(radius_px.row(v)) == 0) {  // far rows: nothing to blur
+      std::copy(src, src + in.cols, dst);
+      continue;
+    }
     prefix[0] = 0;
     for (int u = 0; u < in.cols; ++u)
       prefix[std::size_t(u) + 1] = prefix[std::size_t(u)] + src[u];

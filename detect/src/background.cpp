@@ -21,29 +21,28 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
   const float t_min = float(params_.t_min_grey), t_max = float(params_.t_max_grey);
   const bool three = params_.three_frame;
   for (int v = 0; v < luma.rows; ++v) {
-    const std::uint8_t* in = luma.ptr(v);
-    std::uint8_t* prev = previous_.ptr(v);
-    std::uint8_t* prev2 = before_previous_.ptr(v);
-    const float* scale = threshold_scale.ptr<float>(v);
-    float* bg = background_.ptr<float>(v);
-    float* th = threshold_.ptr<float>(v);
-    std::uint8_t* fg = foreground.ptr(v);
+    const std::uint8_t* __restrict in = luma.ptr(v);
+    std::uint8_t* __restrict prev = previous_.ptr(v);
+    std::uint8_t* __restrict prev2 = before_previous_.ptr(v);
+    const float* __restrict scale = threshold_scale.ptr<float>(v);
+    float* __restrict bg = background_.ptr<float>(v);
+    float* __restrict th = threshold_.ptr<float>(v);
+    std::uint8_t* __restrict fg = foreground.ptr(v);
+    // Branch-free so that the compiler vectorises the row.
     for (int u = 0; u < luma.cols; ++u) {
-      const float i = in[u];
-      const float t = th[u] * scale[u];
-      const bool moving = std::abs(i - float(prev[u])) > t &&
-                          (!three || std::abs(i - float(prev2[u])) > t);
-      const float diff = std::abs(i - bg[u]);
+      const float i = in[u], b = bg[u], thr = th[u];
+      const float t = thr * scale[u];
+      const bool moving =
+          (std::abs(i - float(prev[u])) > t) & (!three | (std::abs(i - float(prev2[u])) > t));
+      const float diff = std::abs(i - b);
       const bool is_fg = diff > t;
       fg[u] = is_fg ? 255 : 0;
-      if (!moving) {
-        if (is_fg) {
-          bg[u] = a_fg * bg[u] + (1 - a_fg) * i;
-        } else {
-          bg[u] = a * bg[u] + (1 - a) * i;
-          th[u] = std::clamp(a * th[u] + (1 - a) * c * diff, t_min, t_max);
-        }
-      }
+      // Stationary: background follows (slowly where foreground); threshold only where
+      // background. Moving: both kept.
+      const float rate = moving ? 0.0f : is_fg ? 1 - a_fg : 1 - a;
+      bg[u] = b + rate * (i - b);
+      const float t_new = std::clamp(a * thr + (1 - a) * c * diff, t_min, t_max);
+      th[u] = (moving | is_fg) ? thr : t_new;
       prev2[u] = prev[u];
       prev[u] = in[u];
     }

@@ -32,8 +32,7 @@ double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
     const T* r0 = image.ptr<T>(roi.y + y) + roi.x;
     const T* r1 = image.ptr<T>(roi.y + y + 1) + roi.x;
     for (int x = 0; x + 1 < roi.width; x += 2) {
-      if (!mask.empty() &&
-          !(mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1)))
+      if (!mask.empty() && !(mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1)))
         continue;
       const double a = r0[x], b = r0[x + 1], c = r1[x], d = r1[x + 1];
       const double lh = (a + b - c - d) / 4, hl = (a - b + c - d) / 4, hh = (a - b - c + d) / 4;
@@ -82,8 +81,10 @@ int convex_lines(const cv::Mat1b& mask, int max_gap_px) {
   for (int k = 1; k <= 5; ++k) {
     const int row = std::min(mask.rows - 1, k * mask.rows / 6);
     const int col = std::min(mask.cols - 1, k * mask.cols / 6);
-    good += one_run(mask.cols, [&](int i) { return mask(row, i) != 0; }, max_gap_px);
-    good += one_run(mask.rows, [&](int i) { return mask(i, col) != 0; }, max_gap_px);
+    good += one_run(
+        mask.cols, [&](int i) { return mask(row, i) != 0; }, max_gap_px);
+    good += one_run(
+        mask.rows, [&](int i) { return mask(i, col) != 0; }, max_gap_px);
   }
   return good;
 }
@@ -104,11 +105,11 @@ std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels
   const int speck = std::max(2, min_pixels / 4);
   for (int k = 1; k < n; ++k)
     if (stats.at<int>(k, cv::CC_STAT_AREA) >= speck)
-      groups.push_back({cv::Rect(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-                               stats.at<int>(k, cv::CC_STAT_WIDTH),
-                               stats.at<int>(k, cv::CC_STAT_HEIGHT)),
-                      {k},
-                      stats.at<int>(k, cv::CC_STAT_AREA)});
+      groups.push_back(
+          {cv::Rect(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                    stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT)),
+           {k},
+           stats.at<int>(k, cv::CC_STAT_AREA)});
   constexpr std::size_t kMaxGroups = 400;
   if (groups.size() > kMaxGroups) {
     std::partial_sort(groups.begin(), groups.begin() + kMaxGroups, groups.end(),
@@ -135,19 +136,25 @@ std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels
       }
   }
   std::vector<Candidate> out;
+  std::vector<int> group_of(std::size_t(n), -1);  // label -> candidate
   for (const auto& g : groups) {
     if (g.pixels < min_pixels) continue;
+    for (int l : g.labels)
+      group_of[std::size_t(l)] = int(out.size());
     Candidate c;
     c.bbox = g.box;
     c.pixel_count = g.pixels;
     c.mask = cv::Mat1b(g.box.size(), std::uint8_t(0));
-    for (int y = 0; y < g.box.height; ++y) {
-      const int* l = labels.ptr<int>(g.box.y + y) + g.box.x;
-      for (int x = 0; x < g.box.width; ++x)
-        if (l[x] && std::find(g.labels.begin(), g.labels.end(), l[x]) != g.labels.end())
-          c.mask(y, x) = 255;
-    }
     out.push_back(std::move(c));
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    Candidate& c = out[k];
+    for (int y = 0; y < c.bbox.height; ++y) {
+      const int* l = labels.ptr<int>(c.bbox.y + y) + c.bbox.x;
+      std::uint8_t* m = c.mask.ptr(y);
+      for (int x = 0; x < c.bbox.width; ++x)
+        m[x] = group_of[std::size_t(l[x])] == int(k) ? 255 : 0;
+    }
   }
   return out;
 }

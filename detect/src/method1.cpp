@@ -136,6 +136,7 @@ class Method1 final : public MethodBase {
   }
 
   int confirm_frames() const override { return int(p_.confirm_frames); }
+  bool needs_chroma() const override { return true; }
 
   Method1Params p_;
   CollinsBackground background_;

@@ -22,7 +22,7 @@ struct Method2Params {
   double persistence_s = 5;       // a bin must stay active this long (A.2: P = 5 s)
   // Growth between an evaluation and the one growth_window_s earlier: 0 <= dA <= 50 % + 2 bins.
   double growth_window_s = 5, growth_fraction_max = 0.5, growth_bins_extra = 2;
-  double components_max = 3;        // real incipient smoke is a few compact blobs
+  double components_max = 3;         // real incipient smoke is a few compact blobs
   double active_fraction_max = 0.2;  // more than 20 % of the image active: illumination
   double min_bins = 2;
 
@@ -100,16 +100,19 @@ class Method2 final : public MethodBase {
     if (before) {
       const double bins_before = double(before->pixel_count) / (bin_ * bin_);
       const double growth = bins_now - bins_before;
-      growth_ok = growth >= 0 && growth <= p_.growth_fraction_max * bins_before + p_.growth_bins_extra;
+      growth_ok =
+          growth >= 0 && growth <= p_.growth_fraction_max * bins_before + p_.growth_bins_extra;
     }
-    const bool components_ok = !illumination_ && components_ >= 1 && components_ <= p_.components_max;
+    const bool components_ok =
+        !illumination_ && components_ >= 1 && components_ <= p_.components_max;
     v.stages |= (growth_ok ? stage::bin_growth : 0) | (components_ok ? stage::components : 0);
     v.pass = growth_ok && components_ok;
     v.score = bins_now;
     return v;
   }
 
-  int confirm_frames() const override { return 1; }  // persistence is the confirmation
+  int confirm_frames() const override { return 1; }   // persistence is the confirmation
+  bool needs_luma() const override { return false; }  // the blue channel only
 
   Method2Params p_;
   int bin_;

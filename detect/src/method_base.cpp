@@ -1,5 +1,7 @@
 #include "method_base.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -14,9 +16,10 @@ MethodBase::MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool
   if (!adaptive_) config_.adaptations = AdaptationSwitches::none();
   if (adaptive_ && maps.empty())
     throw std::invalid_argument(
-        name_ + ": the adaptive variant needs the preset's maps (class, distance, coverage, fri); "
-                "none were given. Build them with `vigil maps build` and `vigil risk build`, or "
-                "run the standard variant");
+        name_ +
+        ": the adaptive variant needs the preset's maps (class, distance, coverage, fri); "
+        "none were given. Build them with `vigil maps build` and `vigil risk build`, or "
+        "run the standard variant");
   if (adaptive_ && config_.adaptations.fri && maps.fri.empty())
     throw std::invalid_argument(name_ +
                                 ": the FRI adaptation needs the preset's fire risk layer; run "
@@ -51,8 +54,11 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
   ++frames_;
   last_t_s_ = t_s;
 
-  luma_and_chroma(bgr, luma_, chroma_);
-  if (parameter_maps_.blur_active) {
+  if (needs_chroma())
+    luma_and_chroma(bgr, luma_, chroma_);
+  else if (needs_luma())
+    cv::cvtColor(bgr, luma_, cv::COLOR_BGR2GRAY);  // the same weights as Y of YCrCb
+  if (needs_luma() && parameter_maps_.blur_active) {
     // §5: near terrain blurred horizontally, so swaying vegetation averages out.
     variable_horizontal_box(luma_, parameter_maps_.blur_radius_px, blurred_);
     std::swap(luma_, blurred_);
@@ -102,8 +108,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     double centroid_y = 0;
     for (int y = 0; y < r.mask.rows; ++y)
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
-    track.record({t_s, r.pixel_count, r.area_min_m2, centroid_y / std::max(r.pixel_count, 1),
-                  r.bbox.y});
+    track.record(
+        {t_s, r.pixel_count, r.area_min_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox.y});
     track.passes = verdict.pass && rules ? track.passes + 1 : 0;
     if (track.passes >= confirm_frames()) {
       r.stages_passed |= stage::confirmed;

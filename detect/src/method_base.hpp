@@ -38,6 +38,9 @@ class MethodBase : public Detector {
   virtual Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) = 0;
   // How many consecutive passing frames make an alarm.
   virtual int confirm_frames() const = 0;
+  // Which planes the method reads (FrameInput leaves the others empty).
+  virtual bool needs_luma() const { return true; }
+  virtual bool needs_chroma() const { return false; }
 
   bool adaptive() const { return adaptive_; }
   const SceneMaps& maps() const { return maps_; }

@@ -6,14 +6,19 @@ namespace vigil::detect {
 
 const char* to_string(Method m) {
   switch (m) {
-    case Method::m1: return "m1";
-    case Method::m2: return "m2";
-    case Method::m3: return "m3";
+    case Method::m1:
+      return "m1";
+    case Method::m2:
+      return "m2";
+    case Method::m3:
+      return "m3";
   }
   return "?";
 }
 
-const char* to_string(Variant v) { return v == Variant::standard ? "standard" : "adaptive"; }
+const char* to_string(Variant v) {
+  return v == Variant::standard ? "standard" : "adaptive";
+}
 
 Method parse_method(const std::string& name) {
   for (Method m : {Method::m1, Method::m2, Method::m3})
@@ -29,18 +34,24 @@ Variant parse_variant(const std::string& name) {
 
 std::unique_ptr<Detector> make_detector(const DetectorConfig& config, const SceneMaps& maps) {
   switch (config.method) {
-    case Method::m1: return make_method1(config, maps);
-    case Method::m2: return make_method2(config, maps);
-    case Method::m3: return make_method3(config, maps);
+    case Method::m1:
+      return make_method1(config, maps);
+    case Method::m2:
+      return make_method2(config, maps);
+    case Method::m3:
+      return make_method3(config, maps);
   }
   throw std::invalid_argument("unknown method");
 }
 
 std::vector<std::pair<std::string, double>> method_parameters(Method method) {
   switch (method) {
-    case Method::m1: return method1_parameters();
-    case Method::m2: return method2_parameters();
-    case Method::m3: return method3_parameters();
+    case Method::m1:
+      return method1_parameters();
+    case Method::m2:
+      return method2_parameters();
+    case Method::m3:
+      return method3_parameters();
   }
   return {};
 }

@@ -19,8 +19,8 @@ void fill(M& out, const std::vector<T>& values, int w, int h) {
 detect::SceneMaps load_scene_maps(const std::filesystem::path& db_path, const std::string& camera,
                                   const std::string& preset) {
   auto store = storage::MapStore::open_read_only(db_path.string());
-  const maps::PresetMaps m = storage::preset_maps_from_layers(
-      store.read_layers(camera, preset, storage::kGeometryKind));
+  const maps::PresetMaps m =
+      storage::preset_maps_from_layers(store.read_layers(camera, preset, storage::kGeometryKind));
   const int w = m.width_px, h = m.height_px;
   detect::SceneMaps out;
   out.pixel_class.create(h, w);
@@ -33,8 +33,8 @@ detect::SceneMaps load_scene_maps(const std::filesystem::path& db_path, const st
   fill(out.lon_deg, m.lon_deg, w, h);
   if (store.latest_set(camera, preset, storage::kFireRiskKind))
     fill(out.fri,
-         storage::fire_risk_from_layers(
-             store.read_layers(camera, preset, storage::kFireRiskKind), w, h),
+         storage::fire_risk_from_layers(store.read_layers(camera, preset, storage::kFireRiskKind),
+                                        w, h),
          w, h);
   return out;
 }

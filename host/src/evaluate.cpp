@@ -173,9 +173,9 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
   }
   // Unknown parameter names fail here, before any frame is read.
   for (const auto& spec : specs)
-    if (!spec.floor) detect::make_detector({spec.config.method, detect::Variant::standard, {}, {},
-                                            spec.config.overrides},
-                                           {});
+    if (!spec.floor)
+      detect::make_detector(
+          {spec.config.method, detect::Variant::standard, {}, {}, spec.config.overrides}, {});
 
   const auto datasets = load_datasets(args.dataset_dirs);
   const MapsCache maps = load_maps(datasets, args.maps_db);

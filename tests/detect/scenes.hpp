@@ -20,9 +20,9 @@ inline cv::Mat textured_background(cv::Size size, unsigned seed = 7) {
   for (int v = 0; v < size.height; ++v)
     for (int u = 0; u < size.width; ++u) {
       const float g = grain(v, u) + fine(v, u);
-      bgr.at<cv::Vec3b>(v, u) = cv::Vec3b(cv::saturate_cast<uchar>(50 + 25 * g),
-                                          cv::saturate_cast<uchar>(110 + 40 * g),
-                                          cv::saturate_cast<uchar>(70 + 30 * g));
+      bgr.at<cv::Vec3b>(v, u) =
+          cv::Vec3b(cv::saturate_cast<uchar>(50 + 25 * g), cv::saturate_cast<uchar>(110 + 40 * g),
+                    cv::saturate_cast<uchar>(70 + 30 * g));
     }
   return bgr;
 }

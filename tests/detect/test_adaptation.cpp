@@ -207,7 +207,9 @@ TEST_CASE("maps with NaN or negative coverage, or of the wrong size, are rejecte
   const cv::Size size(40, 30);
   auto maps = flat_maps(size, 2.0);
   CHECK_NOTHROW(validate_maps(maps, size));
-  CHECK_THAT(vigil::test::message_of<std::invalid_argument>([&] { validate_maps(maps, {41, 30}); }),
+  CHECK_THAT(vigil::test::message_of<std::invalid_argument>([&] {
+               validate_maps(maps, {41, 30});
+             }),
              Catch::Contains("40x30") && Catch::Contains("41x30"));
   auto nan = maps;
   nan.coverage_m2 = maps.coverage_m2.clone();

@@ -81,8 +81,7 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   CHECK(run(*on_water, 40, 0.65).alarm_frames == 0);
 }
 
-TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm",
-          "[detect][m2]") {
+TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm", "[detect][m2]") {
   auto d = make(Method::m2, Variant::standard);
   const Outcome o = run(*d, 40, 0.5);
   CHECK(o.alarm_on_plume);
@@ -97,8 +96,8 @@ TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm"
     cv::Mat frame = bg;
     if (k >= 10)
       for (int p = 0; p < 5; ++p)
-        frame = vigil::test::with_plume(frame, {40 + 60 * p, 60 + 30 * (p % 2)}, 4 + (k - 10) / 2,
-                                        0.5);
+        frame =
+            vigil::test::with_plume(frame, {40 + 60 * p, 60 + 30 * (p % 2)}, 4 + (k - 10) / 2, 0.5);
     for (const auto& r : many->process(vigil::test::with_noise(frame, k), k).regions)
       alarms += r.alarm;
   }

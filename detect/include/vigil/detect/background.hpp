@@ -19,10 +19,10 @@ struct CollinsParams {
   // a plume growing by less than the threshold per frame is not learnt away in seconds, while
   // lasting scene changes (a light ramp) still fade into the background.
   double alpha_foreground = 0.995;
-  double c = 5.0;         // Collins' threshold factor
-  double t0_grey = 6.0;   // initial threshold (Bilkent code's "sogliaEmpirica")
+  double c = 5.0;        // Collins' threshold factor
+  double t0_grey = 6.0;  // initial threshold (Bilkent code's "sogliaEmpirica")
   double t_min_grey = 3.0, t_max_grey = 60.0;  // ALGORITHMS.md A.1 [SUG] clamp
-  bool three_frame = true;                      // Collins' 3-frame moving test
+  bool three_frame = true;                     // Collins' 3-frame moving test
 };
 
 class CollinsBackground {

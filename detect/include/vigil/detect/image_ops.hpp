@@ -31,7 +31,6 @@ struct Candidate {
 
 // 8-connected components of a 0/255 mask with at least min_pixels pixels; components whose boxes
 // are within merge_gap_px of each other are one candidate (a plume torn by noise stays one).
-std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels,
-                                     int merge_gap_px);
+std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels, int merge_gap_px);
 
 }  // namespace vigil::detect

@@ -25,14 +25,14 @@ Variant parse_variant(const std::string& name);
 // Bits of Region::stages_passed.
 namespace stage {
 inline constexpr std::uint32_t motion = 1u << 0;
-inline constexpr std::uint32_t energy = 1u << 1;     // wavelet energy decrease (M1) / texture (M3)
-inline constexpr std::uint32_t chroma = 1u << 2;     // chrominance decrease (M1) / colour (M3)
-inline constexpr std::uint32_t flicker = 1u << 3;    // boundary flicker (M1, >= 8 fps)
-inline constexpr std::uint32_t convex = 1u << 4;     // convexity (M1)
-inline constexpr std::uint32_t vote = 1u << 5;       // M1's weighted vote
-inline constexpr std::uint32_t context = 1u << 6;    // M3's sky / water / land rule
-inline constexpr std::uint32_t dynamics = 1u << 7;   // M3's growth, rise, persistence
-inline constexpr std::uint32_t blue = 1u << 8;       // M2's blue rise against the reference
+inline constexpr std::uint32_t energy = 1u << 1;    // wavelet energy decrease (M1) / texture (M3)
+inline constexpr std::uint32_t chroma = 1u << 2;    // chrominance decrease (M1) / colour (M3)
+inline constexpr std::uint32_t flicker = 1u << 3;   // boundary flicker (M1, >= 8 fps)
+inline constexpr std::uint32_t convex = 1u << 4;    // convexity (M1)
+inline constexpr std::uint32_t vote = 1u << 5;      // M1's weighted vote
+inline constexpr std::uint32_t context = 1u << 6;   // M3's sky / water / land rule
+inline constexpr std::uint32_t dynamics = 1u << 7;  // M3's growth, rise, persistence
+inline constexpr std::uint32_t blue = 1u << 8;      // M2's blue rise against the reference
 inline constexpr std::uint32_t persistence = 1u << 9;
 inline constexpr std::uint32_t bin_growth = 1u << 10;  // M2's own growth constraint
 inline constexpr std::uint32_t components = 1u << 11;  // M2's limit on connected components

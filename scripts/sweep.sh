@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The documented parameter sweep of the standard variants (docs/EVALUATION.md): for each method,
+# a grid over its sensitivity parameters, scored on a suite by global MCC; prints the table and
+# the best setting per method. Usage: scripts/sweep.sh SUITE_DIR OUT_DIR
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+vigil="${VIGIL_BUILD_DIR:-$root/build}/host/vigil"
+suite="$1"
+out="$2"
+mkdir -p "$out"
+table="$out/sweep.csv"
+echo "method,setting,cd,fa,mcc" >"$table"
+
+run() {  # method, then NAME=VALUE settings
+  local method="$1"
+  shift
+  local name="$method"
+  local sets=()
+  for s in "$@"; do
+    sets+=(--set "$s")
+    name="$name-$s"
+  done
+  "$vigil" eval --dataset "$suite" --method "$method" --variant standard "${sets[@]}" \
+    --out "$out/$name" >/dev/null
+  python3 - "$out/$name/summary.json" "$method" "$*" >>"$table" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))["runs"][0]["global"]
+print(f'{sys.argv[2]},{sys.argv[3]},{g["cd"]:.3f},{g["fa"]:.3f},{g["mcc"]:.3f}')
+PY
+  rm -rf "${out:?}/$name"  # keep the table, not the masks
+}
+
+# Methods 1 and 3: Collins' threshold factor c (the sensitivity of the motion stage, which both
+# variants share), with Method 1 confirming over 6 frames (a first pass over 3 or 6 frames at
+# c = 5 gave MCC -0.109 / 0.012). Method 2: the blue rise over its reference.
+for c in 5 8 12; do
+  run m1 "c=$c" "confirm_frames=6"
+  run m3 "c=$c"
+done
+for b in 3 4 6; do run m2 "blue_rise=$b"; done
+
+column -s, -t "$table"
+echo "best per method (global MCC):"
+sort -t, -k5 -gr "$table" | awk -F, 'NR > 0 && $1 != "method" && !seen[$1]++ { print "  " $1 ": " $2 " (mcc " $5 ")" }'
