@@ -2,7 +2,8 @@
 # Quick start, command 1: the main job on the built-in default.
 # Installs what is missing, builds, generates the synthetic demo terrain and its GIS sample,
 # builds the maps of the demo site's presets, computes the day's fire weather and every preset's
-# fire risk index, prints the summaries and writes preview images to out/demo/.
+# fire risk index, prints the summaries and writes preview images to out/demo/; then simulates a
+# small suite and evaluates the three methods, standard and adaptive, on it.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh"
@@ -26,3 +27,8 @@ done
 echo "one pixel of cam0/p02:"
 "$vigil" maps query --db "$out/maps.db" --camera cam0 --preset p02 --pixel 600,500
 echo "previews: $out/p0{1,2,3}-{distance,coverage,class,fri}.png"
+echo "a small simulated suite (the full one: vigil sim suite --out DIR) and the three methods on it:"
+rm -rf "$out/suite" "$out/report"
+"$vigil" sim suite --out "$out/suite" --sequences 6 --smoke-sequences 4 --frames 60 --terrain-size 1000
+"$vigil" eval --dataset "$out/suite" --method all --variant both --out "$out/report"
+sed -n '/Table 2/,/^$/p' "$out/report/tables.md"

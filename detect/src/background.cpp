@@ -20,6 +20,9 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
   const float c = float(params_.c);
   const float t_min = float(params_.t_min_grey), t_max = float(params_.t_max_grey);
   const bool three = params_.three_frame;
+  const double mean_bg = cv::mean(background_)[0];
+  const float gain =
+      params_.gain_compensation && mean_bg > 1.0 ? float(cv::mean(luma)[0] / mean_bg) : 1.0f;
   for (int v = 0; v < luma.rows; ++v) {
     const std::uint8_t* __restrict in = luma.ptr(v);
     std::uint8_t* __restrict prev = previous_.ptr(v);
@@ -30,7 +33,7 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
     std::uint8_t* __restrict fg = foreground.ptr(v);
     // Branch-free so that the compiler vectorises the row.
     for (int u = 0; u < luma.cols; ++u) {
-      const float i = in[u], b = bg[u], thr = th[u];
+      const float i = in[u], b = gain * bg[u], thr = th[u];
       const float t = thr * scale[u];
       const bool moving =
           (std::abs(i - float(prev[u])) > t) & (!three | (std::abs(i - float(prev2[u])) > t));

@@ -7,20 +7,17 @@
 
 namespace vigil::detect {
 
-void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation) {
-  cv::Mat ycrcb;
-  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);
-  luma.create(bgr.size());
-  chroma_saturation.create(bgr.size());
-  for (int v = 0; v < bgr.rows; ++v) {
-    const std::uint8_t* p = ycrcb.ptr<std::uint8_t>(v);
-    std::uint8_t* y = luma.ptr(v);
-    std::uint8_t* s = chroma_saturation.ptr(v);
-    for (int u = 0; u < bgr.cols; ++u, p += 3) {
-      y[u] = p[0];
-      s[u] = std::uint8_t(std::min(std::abs(int(p[1]) - 128) + std::abs(int(p[2]) - 128), 255));
-    }
-  }
+void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
+                     ColourScratch& scratch) {
+  // Whole-plane operations (SIMD in OpenCV) into buffers kept from frame to frame: fresh 1080p
+  // buffers every frame would cost a page fault per 4 KB.
+  cv::cvtColor(bgr, scratch.ycrcb, cv::COLOR_BGR2YCrCb);
+  cv::extractChannel(scratch.ycrcb, luma, 0);
+  cv::extractChannel(scratch.ycrcb, scratch.cr, 1);
+  cv::extractChannel(scratch.ycrcb, scratch.cb, 2);
+  cv::absdiff(scratch.cr, cv::Scalar::all(128), scratch.cr);
+  cv::absdiff(scratch.cb, cv::Scalar::all(128), scratch.cb);
+  cv::add(scratch.cr, scratch.cb, chroma_saturation);  // saturates at 255
 }
 
 namespace {
@@ -89,11 +86,12 @@ int convex_lines(const cv::Mat1b& mask, int max_gap_px) {
   return good;
 }
 
-std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels,
-                                     int merge_gap_px) {
-  cv::Mat1i labels;
-  cv::Mat stats, centroids;
-  const int n = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8, CV_32S);
+std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels, int merge_gap_px,
+                                     ComponentScratch& scratch) {
+  const int n = cv::connectedComponentsWithStats(foreground, scratch.labels, scratch.stats,
+                                                 scratch.centroids, 8, CV_32S);
+  const cv::Mat& labels = scratch.labels;
+  const cv::Mat& stats = scratch.stats;
   struct Group {
     cv::Rect box;
     std::vector<int> labels;

@@ -78,7 +78,8 @@ class Method1 final : public MethodBase {
     cv::bitwise_not(foreground_, not_foreground_);
     cv::accumulateWeighted(in.chroma_saturation, chroma_background_, 1 - p_.background.alpha,
                            not_foreground_);
-    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px));
+    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
+                         components_scratch_);
   }
 
   Verdict judge(const Candidate& c, const Track&, const FrameInput& in) override {
@@ -140,6 +141,7 @@ class Method1 final : public MethodBase {
 
   Method1Params p_;
   CollinsBackground background_;
+  ComponentScratch components_scratch_;
   cv::Mat1b foreground_, not_foreground_, current_, previous_, before_previous_;
   cv::Mat1f chroma_background_;
 };

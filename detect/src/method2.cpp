@@ -76,7 +76,8 @@ class Method2 final : public MethodBase {
         persistent_(v, u) = active && in.t_s - since >= p_.persistence_s ? 255 : 0;
       }
     illumination_ = active_bins > p_.active_fraction_max * bins.area();
-    std::vector<Candidate> cells = candidates_of(persistent_, int(p_.min_bins), 1);
+    std::vector<Candidate> cells =
+        candidates_of(persistent_, int(p_.min_bins), 1, components_scratch_);
     components_ = int(cells.size());
     // Bins back to frame pixels.
     std::vector<Candidate> out;
@@ -117,6 +118,7 @@ class Method2 final : public MethodBase {
   Method2Params p_;
   int bin_;
   cv::Mat1b blue_, binned_, persistent_;
+  ComponentScratch components_scratch_;
   cv::Mat1f reference_, active_since_, bin_scale_;
   bool illumination_ = false;
   int components_ = 0;

@@ -40,9 +40,11 @@ struct Method3Params {
   double min_height_px = 3;
   // Sky candidates must touch land within this many pixels below them (smoke rises from terrain).
   double silhouette_gap_px = 3;
-  // Standard variant: the image segmentation's sky ends at the first vertical luminance step
-  // above this (grey levels, 3 rows apart) from the top; redone every this many seconds.
-  double sky_edge_grey = 10, segmentation_period_s = 60;
+  // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
+  // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
+  // sky ends after this many pixels down a column that are neither.
+  double sky_blue_margin = 8, cloud_brightness_min = 170, cloud_spread_max = 30;
+  double sky_end_px = 3, segmentation_period_s = 60;
   double confirm_frames = 2;
 
   ParamTable table() {
@@ -57,7 +59,7 @@ struct Method3Params {
     t.add("intensity_min", &intensity_min);
     t.add("energy_ratio_max", &energy_ratio_max);
     t.add("dynamics_growing_min", &dynamics_growing_min);
-    t.add("sky_edge", &sky_edge_grey);
+    t.add("sky_blue_margin", &sky_blue_margin);
     t.add("growth_span_s", &growth_span_s);
     t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
@@ -83,29 +85,42 @@ class Method3 final : public MethodBase {
   }
 
  private:
-  // The standard variant's context from the image: per column, sky from the top down to the
-  // first strong vertical luminance step (the skyline); water is not told from land.
-  void segment(const cv::Mat1b& luma) {
-    context_.create(luma.size());
+  // The standard variant's context from the image: per column, sky is the run of sky-like pixels
+  // from the top (bluish, or bright and grey as clouds are), ending at the first few pixels in a
+  // row that are neither; water is not told from land. Distant hazy ridges look like sky too:
+  // the reason the adaptive variant takes the context from the maps.
+  void segment(const cv::Mat& bgr) {
+    context_.create(bgr.size());
     context_.setTo(kLand);
-    cv::Mat1b smooth;
-    cv::blur(luma, smooth, cv::Size(5, 1));
-    for (int u = 0; u < luma.cols; ++u)
-      for (int v = 0; v + 3 < luma.rows; ++v) {
-        if (std::abs(int(smooth(v + 3, u)) - int(smooth(v, u))) > p_.sky_edge_grey) break;
-        context_(v, u) = kSky;
+    const int stop = std::max(1, int(p_.sky_end_px));
+    for (int u = 0; u < bgr.cols; ++u) {
+      int misses = 0;
+      for (int v = 0; v < bgr.rows && misses < stop; ++v) {
+        const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+        const int b = p[0], g = p[1], r = p[2];
+        const bool bluish = b - r >= p_.sky_blue_margin && b >= g;
+        const bool cloud = (r + g + b) / 3 >= p_.cloud_brightness_min &&
+                           std::max({r, g, b}) - std::min({r, g, b}) < p_.cloud_spread_max;
+        if (bluish || cloud) {
+          misses = 0;
+          context_(v, u) = kSky;
+        } else {
+          ++misses;
+        }
       }
+    }
   }
 
   std::vector<Candidate> find_candidates(const FrameInput& in) override {
     if (!adaptive() && (context_.empty() || in.t_s - segmented_t_s_ >= p_.segmentation_period_s)) {
-      segment(in.luma);
+      segment(in.bgr);
       segmented_t_s_ = in.t_s;
     }
     background_.apply(in.luma, threshold_scale(), foreground_);
     // Water is a false-alarm source (glitter), masked before labelling.
     if (!water_.empty()) foreground_.setTo(0, water_);
-    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px));
+    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
+                         components_scratch_);
   }
 
   double colour_fraction(const Candidate& c, const cv::Mat& bgr) const {
@@ -187,6 +202,7 @@ class Method3 final : public MethodBase {
 
   Method3Params p_;
   CollinsBackground background_;
+  ComponentScratch components_scratch_;
   cv::Mat1b context_, water_, foreground_;
   double segmented_t_s_ = -1e300;
 };

@@ -55,7 +55,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
   last_t_s_ = t_s;
 
   if (needs_chroma())
-    luma_and_chroma(bgr, luma_, chroma_);
+    luma_and_chroma(bgr, luma_, chroma_, scratch_);
   else if (needs_luma())
     cv::cvtColor(bgr, luma_, cv::COLOR_BGR2GRAY);  // the same weights as Y of YCrCb
   if (needs_luma() && parameter_maps_.blur_active) {

@@ -21,9 +21,9 @@ Region square_region(int side_px) {
 }
 
 // Frames of a static scene, then the same with a weak brightening of `step` grey levels.
-cv::Mat1b foreground_after_step(const cv::Mat1f& scale, double step) {
+cv::Mat1b foreground_after_step(const cv::Mat1f& scale, double step, bool gain_compensation) {
   const cv::Size size = scale.size();
-  CollinsBackground background({0.9, 0.995, 5.0, 6.0, 3.0, 60.0, true});
+  CollinsBackground background({0.9, 0.995, 5.0, 6.0, 3.0, 60.0, true, gain_compensation});
   cv::Mat1b fg;
   for (int k = 0; k < 60; ++k)
     background.apply(cv::Mat1b(size, 100), scale, fg);  // T settles at its 3-grey floor
@@ -40,7 +40,8 @@ TEST_CASE("the motion threshold: the same weak motion is found far and not near"
   CHECK(p.threshold_scale(0, 0) == Approx(1.10));   // nearest: +10 %
   CHECK(p.threshold_scale(0, 99) == Approx(0.90));  // farthest: -10 %
   // T = 3 grey: a 3-grey step is above 0.9 T (far) and below 1.1 T (near).
-  const cv::Mat1b fg = foreground_after_step(p.threshold_scale, 3.0);
+  // (The step is the whole frame here, so the exposure compensation is off.)
+  const cv::Mat1b fg = foreground_after_step(p.threshold_scale, 3.0, false);
   CHECK(fg(10, 95) == 255);
   CHECK(fg(10, 5) == 0);
   // Without the adaptation neither side differs: the scale is one everywhere.
@@ -48,6 +49,21 @@ TEST_CASE("the motion threshold: the same weak motion is found far and not near"
   const ParameterMaps flat = build_parameter_maps(maps, size, off, {}, true);
   CHECK(cv::countNonZero(flat.threshold_scale != 1.0f) == 0);
   CHECK_FALSE(flat.blur_active);
+}
+
+TEST_CASE("an exposure step over the whole frame is not motion; the same step in a part is",
+          "[detect]") {
+  const cv::Mat1f ones(cv::Size(100, 100), 1.0f);
+  CHECK(cv::countNonZero(foreground_after_step(ones, 20.0, true)) == 0);
+  CHECK(cv::countNonZero(foreground_after_step(ones, 20.0, false)) == 100 * 100);
+  CollinsBackground background({});
+  cv::Mat1b fg, frame(100, 100, std::uint8_t(100));
+  for (int k = 0; k < 30; ++k)
+    background.apply(frame, ones, fg);
+  frame(cv::Rect(40, 40, 10, 10)).setTo(120);  // 1 % of the frame brightens by 20
+  background.apply(frame, ones, fg);
+  CHECK(cv::countNonZero(fg) == 100);
+  CHECK(fg(45, 45) == 255);
 }
 
 TEST_CASE("the distance blur attenuates near horizontal jitter and keeps a rising plume",
@@ -113,7 +129,8 @@ TEST_CASE("wavelet energy falls under a translucent overlay, vanishes under an o
           "[detect]") {
   const cv::Mat bg = vigil::test::textured_background({128, 128});
   cv::Mat1b luma, chroma;
-  luma_and_chroma(bg, luma, chroma);
+  ColourScratch scratch;
+  luma_and_chroma(bg, luma, chroma, scratch);
   // Fine texture so the Haar bands carry energy.
   cv::Mat1b textured = luma.clone();
   for (int v = 0; v < 128; ++v)
@@ -139,8 +156,9 @@ TEST_CASE("chroma saturation falls under grey smoke; convexity tells a disc from
   const cv::Mat bg = vigil::test::textured_background({64, 64});
   const cv::Mat smoky = vigil::test::with_plume(bg, {32, 32}, 20, 0.6);
   cv::Mat1b y0, c0, y1, c1;
-  luma_and_chroma(bg, y0, c0);
-  luma_and_chroma(smoky, y1, c1);
+  ColourScratch scratch;
+  luma_and_chroma(bg, y0, c0, scratch);
+  luma_and_chroma(smoky, y1, c1, scratch);
   const cv::Rect centre(26, 26, 12, 12);
   CHECK(cv::mean(c1(centre))[0] < cv::mean(c0(centre))[0] - 5);
 
@@ -156,7 +174,8 @@ TEST_CASE("candidates: components merge across small gaps, specks are dropped", 
   fg(cv::Rect(5, 5, 4, 4)).setTo(255);
   fg(cv::Rect(11, 5, 4, 4)).setTo(255);  // 2 px gap: the same plume
   fg(cv::Rect(40, 40, 1, 1)).setTo(255);
-  const auto c = candidates_of(fg, 6, 3);
+  ComponentScratch scratch;
+  const auto c = candidates_of(fg, 6, 3, scratch);
   REQUIRE(c.size() == 1);
   CHECK(c[0].bbox == cv::Rect(5, 5, 10, 4));
   CHECK(c[0].pixel_count == 32);

@@ -23,6 +23,10 @@ struct CollinsParams {
   double t0_grey = 6.0;  // initial threshold (Bilkent code's "sogliaEmpirica")
   double t_min_grey = 3.0, t_max_grey = 60.0;  // ALGORITHMS.md A.1 [SUG] clamp
   bool three_frame = true;                     // Collins' 3-frame moving test
+  // Our choice: before the tests the background is scaled by the frame's global gain
+  // mean(I) / mean(B), so an auto-exposure step or a light ramp, which changes the whole frame
+  // at once, is not read as motion everywhere; smoke changes a small part and barely moves it.
+  bool gain_compensation = true;
 };
 
 class CollinsBackground {

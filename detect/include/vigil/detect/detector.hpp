@@ -1,6 +1,6 @@
 #pragma once
-// The detector interface every smoke detection method implements (the three methods of the
-// paper come with issue #5). Pure: frames and maps in, regions out; no files, clocks or sockets.
+// The detector interface every smoke detection method implements (the paper's three methods:
+// methods.hpp). Pure: frames and maps in, regions out; no files, clocks or sockets.
 
 #include <opencv2/core.hpp>
 

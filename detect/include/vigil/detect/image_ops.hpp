@@ -9,8 +9,12 @@
 
 namespace vigil::detect {
 
+struct ColourScratch {
+  cv::Mat ycrcb, cr, cb;
+};
 // Y (luma) and the chroma saturation |Cb - 128| + |Cr - 128| (0 = grey) of an 8-bit BGR frame.
-void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation);
+void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
+                     ColourScratch& scratch);
 
 // High-frequency energy of one level of the Haar transform (A.1 step 2): the sum of
 // LH^2 + HL^2 + HH^2 over the 2x2 blocks of roi that hold a pixel of mask (roi-sized, may be
@@ -31,6 +35,11 @@ struct Candidate {
 
 // 8-connected components of a 0/255 mask with at least min_pixels pixels; components whose boxes
 // are within merge_gap_px of each other are one candidate (a plume torn by noise stays one).
-std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels, int merge_gap_px);
+// The scratch keeps the label buffers from frame to frame.
+struct ComponentScratch {
+  cv::Mat labels, stats, centroids;
+};
+std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels, int merge_gap_px,
+                                     ComponentScratch& scratch);
 
 }  // namespace vigil::detect
