@@ -101,8 +101,9 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         if (out_dir) {
           char name[32];
           std::snprintf(name, sizeof name, "%06zu.png", k);
+          // 1-bit PNG: the mask is 0/255, reads back as 0/255, and encodes ~10x faster.
           cv::imwrite((*out_dir / "masks" / name).string(), detection,
-                      {cv::IMWRITE_PNG_COMPRESSION, 1});
+                      {cv::IMWRITE_PNG_BILEVEL, 1});
           csv << k << "," << f.image << "," << f.t_s << "," << int(f.smoke) << "," << int(o.alarm)
               << "," << int(o.overlap) << "," << o.local.tp << "," << o.local.fp << ","
               << o.local.tn << "," << o.local.fn << "\n";

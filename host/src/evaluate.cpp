@@ -179,6 +179,15 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
 
   const auto datasets = load_datasets(args.dataset_dirs);
   const MapsCache maps = load_maps(datasets, args.maps_db);
+  // An adaptive run without maps stops before any frame is read, naming the sequence.
+  const bool any_adaptive = std::any_of(specs.begin(), specs.end(), [](const RunSpec& s) {
+    return !s.floor && s.config.variant == detect::Variant::adaptive;
+  });
+  for (const auto& d : datasets)
+    if (any_adaptive && maps_key(d, args.maps_db).empty())
+      throw ConfigError(d.manifest_path().string() +
+                        ": the sequence names no maps (source.maps) and no --maps was given; "
+                        "the adaptive variant needs the preset's maps (run --variant standard)");
   std::vector<eval::RunOutcome> runs;
   eval::RunOptions options;
   options.report_dir = args.out_dir;

@@ -129,8 +129,10 @@ int write_sequence(const sim::SceneRenderer& renderer, const SequenceToWrite& se
     e.smoke = f.smoke;
     e.mask = std::string("masks/") + name + ".png";
     e.smoke_distance_m = f.smoke_distance_m;
+    // Level-1 deflate with the default strategy: OpenCV's default (RLE) decodes ~4x slower, and
+    // the evaluation reads every mask.
     if (!cv::imwrite((d.dir / e.image).string(), f.image, jpeg) ||
-        !cv::imwrite((d.dir / *e.mask).string(), f.smoke_mask))
+        !cv::imwrite((d.dir / *e.mask).string(), f.smoke_mask, {cv::IMWRITE_PNG_COMPRESSION, 1}))
       throw ConfigError((d.dir / e.image).string() + ": cannot write");
     smoke_frames += f.smoke;
     d.frames.push_back(e);

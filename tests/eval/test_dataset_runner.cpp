@@ -172,7 +172,15 @@ TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
   CHECK(run.local_cd.size() == 3);  // the images with smoke
   CHECK(run.local_fa.size() == 10);
   CHECK(fs::exists(dir.path() / "report/floor-standard/smoke/frames.csv"));
-  CHECK(fs::exists(dir.path() / "report/floor-standard/smoke/masks/000003.png"));
+  // The detection masks read back as 0/255 (1-bit PNG): the alarm of frame 3, none in frame 0.
+  const cv::Mat1b alarm3 = cv::imread(
+      (dir.path() / "report/floor-standard/smoke/masks/000003.png").string(), cv::IMREAD_GRAYSCALE);
+  REQUIRE(alarm3.size() == cv::Size(64, 48));
+  CHECK(cv::countNonZero(alarm3) > 0);
+  CHECK(cv::countNonZero(alarm3 == 255) == cv::countNonZero(alarm3));
+  const cv::Mat1b alarm0 = cv::imread(
+      (dir.path() / "report/floor-standard/smoke/masks/000000.png").string(), cv::IMREAD_GRAYSCALE);
+  CHECK(cv::countNonZero(alarm0) == 0);
 
   write_report({run}, dir.path() / "report");
   const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "report/summary.json"));
@@ -213,8 +221,27 @@ TEST_CASE("vigil dataset import and vigil eval with the floor", "[eval][cli]") {
   const auto m1 =
       vigil::test::run_command(vigil + " eval --dataset " + (dir.path() / "suite").string() +
                                " --method m1 --out " + (dir.path() / "r2").string());
+  // No maps for the adaptive variant: refused before any frame, naming the sequence.
   CHECK(m1.exit_code != 0);
-  CHECK_THAT(m1.output, Catch::Contains("issue #5"));
+  CHECK_THAT(m1.output, Catch::Contains("suite/q/manifest.json") &&
+                            Catch::Contains("the adaptive variant needs the preset's maps"));
+  CHECK_THAT(m1.output, !Catch::Contains("m1 standard:"));
+  const auto standard = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method all --variant standard --out " + (dir.path() / "r4").string());
+  INFO(standard.output);
+  CHECK(standard.exit_code == 0);
+  CHECK_THAT(standard.output, Catch::Contains("m1 standard: cd") &&
+                                  Catch::Contains("m2 standard: cd") &&
+                                  Catch::Contains("m3 standard: cd"));
+  const auto bad_set = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method m2 --variant standard --set bin_px --out " + (dir.path() / "r5").string());
+  CHECK_THAT(bad_set.output, Catch::Contains("--set must be NAME=NUMBER, not 'bin_px'"));
+  const auto unknown_set = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method m2 --variant standard --set nope=1 --out " + (dir.path() / "r5").string());
+  CHECK_THAT(unknown_set.output, Catch::Contains("unknown parameter 'nope'"));
   const auto bad =
       vigil::test::run_command(vigil + " eval --dataset " + (dir.path() / "nothing").string() +
                                " --method floor --out " + (dir.path() / "r3").string());

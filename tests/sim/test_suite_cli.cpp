@@ -45,6 +45,22 @@ TEST_CASE("a small suite has the requested shape, and its seed decides its bytes
   CHECK(with_smoke == 2);
   CHECK(frames_with_smoke_in_clear == 0);
   CHECK(fs::exists(dir.path() / "a/maps.db"));
+  // The suite's maps carry the fire risk layer, so the adaptive variants run from the manifests.
+  const auto query = run_command(kVigil + " maps query --db " + dir.file("a/maps.db") +
+                                 " --camera cam0 --preset p01 --pixel 600,500");
+  CHECK_THAT(query.output, Catch::Contains("\"fri\":"));
+  const auto eval = run_command(kVigil + " eval --dataset " + dir.file("a") +
+                                " --method m3 --variant both --ablation --out " + dir.file("r"));
+  INFO(eval.output);
+  REQUIRE(eval.exit_code == 0);
+  const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "r/summary.json"));
+  REQUIRE(summary["runs"].size() == 2 + 5);
+  CHECK(summary["runs"][1]["variant"] == "adaptive");
+  CHECK(summary["runs"][6]["variant"] == "only-fri");
+  for (const auto& r : summary["runs"])
+    CHECK(r["global"]["tp"].get<int>() + r["global"]["fn"].get<int>() +
+              r["global"]["tn"].get<int>() + r["global"]["fp"].get<int>() ==
+          3 * 45);
 
   REQUIRE(
       run_command(kVigil + " sim suite --out " + dir.file("b") + args + " --seed 4").exit_code ==
