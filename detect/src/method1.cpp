@@ -22,9 +22,10 @@ struct Method1Params {
   // not erase it (an opaque object does): low < e_n / e_b < high. ALGORITHMS.md A.1 [SUG] gives
   // 0.4-0.9; our lower bound is 0.15 because JPEG and haze already smooth distant texture.
   double energy_ratio_low = 0.15, energy_ratio_high = 0.9;
-  // Below this background energy per 2x2 block (grey^2) the region is flat (sky, haze): the clue
-  // is undecided and counts half. Three Haar bands of 2-grey noise give ~3 per block.
-  double energy_floor_per_block = 6.0;
+  // Below this background energy per 2x2 block (grey^2) the region is flat (sky, distant haze):
+  // the clue is undecided and counts half. Our choice: on the suite's hazy far terrain (~10 per
+  // block) a plume's own structure raises the energy, which says nothing about translucency.
+  double energy_floor_per_block = 16.0;
   // Step 3: mean chroma saturation must fall by at least this (grey levels, |Cb|+|Cr|).
   double chroma_drop = 2.0;
   // Step 4: mean |second temporal difference| / 4 on the boundary, grey levels, at >= 8 fps.

@@ -58,6 +58,12 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     luma_and_chroma(bgr, luma_, chroma_, scratch_);
   else if (needs_luma())
     cv::cvtColor(bgr, luma_, cv::COLOR_BGR2GRAY);  // the same weights as Y of YCrCb
+  if (needs_luma()) {
+    // Our choice, both variants: a 3x3 Gaussian first. Sensor and JPEG noise fall ~2.5x, so the
+    // adaptive thresholds settle lower and faint distant smoke (wider than 3 px) passes them.
+    cv::GaussianBlur(luma_, smoothed_, cv::Size(3, 3), 0);
+    std::swap(luma_, smoothed_);
+  }
   if (needs_luma() && parameter_maps_.blur_active) {
     // §5: near terrain blurred horizontally, so swaying vegetation averages out.
     variable_horizontal_box(luma_, parameter_maps_.blur_radius_px, blurred_);
@@ -115,9 +121,10 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       r.stages_passed |= stage::confirmed;
       track.alarmed = true;
     }
-    // Once confirmed, a track stays an alarm while its region is seen and keeps the map rules:
-    // the method's clues flicker frame to frame on a plume that is still there.
-    r.alarm = track.alarmed && rules;
+    // The clues and the §5 rules decide when an alarm is raised; once raised it stays while the
+    // track is seen, in both variants alike: clues and a region's measured area flicker frame to
+    // frame on a plume that is still there.
+    r.alarm = track.alarmed;
     out.regions.push_back(std::move(r));
   }
   return out;

@@ -56,7 +56,7 @@ class MethodBase : public Detector {
   ParameterMaps parameter_maps_;
   cv::Size frame_size_;
   Tracker tracker_;
-  cv::Mat1b luma_, chroma_, blurred_;
+  cv::Mat1b luma_, chroma_, smoothed_, blurred_;
   ColourScratch scratch_;
   double last_t_s_ = 0, fps_ = 0;
   int frames_ = 0;
