@@ -71,7 +71,12 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   std::sort(ground.begin(), ground.end());
   const double d_min = ground.front(), d_max = ground.back();
   const double d_ref = ground[std::size_t(params.blur_reference_quantile * (ground.size() - 1))];
-  const double span = std::max(d_max - d_min, 1.0);
+  // Our choice: g runs linearly in log distance. A preset's ground spans three decades (100 m to
+  // tens of km); linear in metres would make everything nearer than half the horizon distance
+  // less sensitive, the 1-14 km where smoke is watched for included (ALGORITHMS.md A.5.1 names
+  // the log mapping as the alternative).
+  const double log_min = std::log(std::max(d_min, 1.0));
+  const double log_span = std::max(std::log(std::max(d_max, 1.0)) - log_min, 1e-6);
   const double blur_max = std::clamp(params.blur_max_px, 1.0, 255.0);
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
@@ -80,7 +85,8 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
       if (switches.motion_threshold) {
         // A.5.1: g = +1 at the nearest ground (threshold +10 %, less sensitive), -1 at the
         // farthest and in the sky (-10 %, distant movement is small).
-        const double g = std::clamp(1.0 - 2.0 * (d - d_min) / span, -1.0, 1.0);
+        const double g =
+            std::clamp(1.0 - 2.0 * (std::log(std::max(d, 1.0)) - log_min) / log_span, -1.0, 1.0);
         out.threshold_scale(v, u) = float(1.0 + paper::kThresholdScaleMax * g);
       }
       if (switches.blur && blur_allowed && has_ground(c)) {

@@ -33,6 +33,12 @@ struct Method3Params {
   // 4 steps, centroid not sinking by more than 2 px, top not sinking by more than 1 px.
   double dynamics_steps = 4, dynamics_growing_min = 3;
   double shrink_tolerance = 0.9, centroid_sink_px = 2, top_sink_px = 1;
+  // Over the same span the base must not sink either: smoke rises from a fixed source, while a
+  // cloud shadow's edge sweeps across the terrain (our choice).
+  double bottom_sink_px = 2;
+  // ... nor move away: most of where it was is still covered (a plume grows in place; shadows and
+  // clouds translate).
+  double stay_fraction_min = 0.5;
   // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
   // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
   double growth_span_s = 8;
@@ -154,7 +160,9 @@ class Method3 final : public MethodBase {
     const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y < span->top_y);
     return grew && growing >= p_.dynamics_growing_min - 1 &&
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
-           now.top_y <= old.top_y + p_.top_sink_px;
+           now.top_y <= old.top_y + p_.top_sink_px &&
+           now.bottom_y <= span->bottom_y + p_.bottom_sink_px &&
+           (now.bbox & span->bbox).area() >= p_.stay_fraction_min * span->bbox.area();
   }
 
   // Majority context of the region's pixels.

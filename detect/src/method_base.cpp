@@ -6,6 +6,10 @@
 #include <stdexcept>
 
 namespace vigil::detect {
+namespace {
+// Our choice: an alarm is released after this many consecutive failing frames (10 s at 1 fps).
+constexpr int kReleaseFrames = 10;
+}  // namespace
 
 MethodBase::MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed)
     : name_(std::string(to_string(config.method)) + "-" + to_string(config.variant)),
@@ -114,16 +118,20 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     double centroid_y = 0;
     for (int y = 0; y < r.mask.rows; ++y)
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
-    track.record(
-        {t_s, r.pixel_count, r.area_min_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox.y});
-    track.passes = verdict.pass && rules ? track.passes + 1 : 0;
+    track.record({t_s, r.pixel_count, r.area_min_m2, centroid_y / std::max(r.pixel_count, 1),
+                  r.bbox.y, r.bbox.y + r.bbox.height - 1, r.bbox});
+    const bool passed = verdict.pass && rules;
+    track.passes = passed ? track.passes + 1 : 0;
+    track.fails = passed ? 0 : track.fails + 1;
+    if (track.fails >= kReleaseFrames) track.alarmed = false;
     if (track.passes >= confirm_frames()) {
       r.stages_passed |= stage::confirmed;
       track.alarmed = true;
     }
     // The clues and the §5 rules decide when an alarm is raised; once raised it stays while the
-    // track is seen, in both variants alike: clues and a region's measured area flicker frame to
-    // frame on a plume that is still there.
+    // track is seen and has not failed them kReleaseFrames times in a row, in both variants
+    // alike: clues and a region's measured area flicker frame to frame on a plume that is still
+    // there.
     r.alarm = track.alarmed;
     out.regions.push_back(std::move(r));
   }

@@ -39,6 +39,8 @@ TEST_CASE("the motion threshold: the same weak motion is found far and not near"
   const ParameterMaps p = build_parameter_maps(maps, size, {}, {}, true);
   CHECK(p.threshold_scale(0, 0) == Approx(1.10));   // nearest: +10 %
   CHECK(p.threshold_scale(0, 99) == Approx(0.90));  // farthest: -10 %
+  // Linear in log distance: column 50 is at 1000 + 9000 * 50 / 99 = 5545 m, g = 1 - 2 log10(5.545).
+  CHECK(p.threshold_scale(0, 50) == Approx(1.0 + 0.1 * (1 - 2 * std::log10(5.5454545))));
   // T = 3 grey: a 3-grey step is above 0.9 T (far) and below 1.1 T (near).
   // (The step is the whole frame here, so the exposure compensation is off.)
   const cv::Mat1b fg = foreground_after_step(p.threshold_scale, 3.0, false);

@@ -16,6 +16,8 @@ struct Observation {
   double area_m2 = 0;  // min-coverage area (§5); 0 without maps
   double centroid_y = 0;
   int top_y = 0;
+  int bottom_y = 0;  // the region's lowest row
+  cv::Rect bbox;
 };
 
 struct Track {
@@ -23,6 +25,7 @@ struct Track {
   cv::Rect bbox;
   int misses = 0;  // consecutive frames without a candidate
   int passes = 0;  // consecutive frames in which the region passed every test
+  int fails = 0;   // consecutive frames in which it did not
   bool alarmed = false;
   std::deque<Observation> history;  // oldest first, at most kHistory
 
