@@ -30,12 +30,11 @@ PY
   rm -rf "${out:?}/$name"  # keep the table, not the masks
 }
 
-# Methods 1 and 3: Collins' threshold factor c (the sensitivity of the motion stage, which both
-# variants share), with Method 1 confirming over 6 frames (a first pass over 3 or 6 frames at
-# c = 5 gave MCC -0.109 / 0.012). Method 2: the blue rise over its reference.
-for c in 5 8 12; do
-  run m1 "c=$c" "confirm_frames=6"
-  run m3 "c=$c"
+# Method 1: the vote needed and the frames that confirm it. Method 3: the share of pixels of
+# smoke colour and the frames that confirm. Method 2: the blue rise over its reference.
+for n in 3 6; do
+  for vote in 4 5; do run m1 "confirm_frames=$n" "vote_min=$vote"; done
+  for share in 0.3 0.5; do run m3 "confirm_frames=$((n - 1))" "colour_fraction_min=$share"; done
 done
 for b in 3 4 6; do run m2 "blue_rise=$b"; done
 

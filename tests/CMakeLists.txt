@@ -51,6 +51,7 @@ add_dependencies(test_eval vigil)
 
 vigil_test(test_sim sim/test_scene.cpp sim/test_suite_cli.cpp)
 target_link_libraries(test_sim PRIVATE vigil_sim opencv_imgproc nlohmann_json::nlohmann_json)
+target_compile_definitions(test_sim PRIVATE VIGIL_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(test_sim vigil)
 
 vigil_test(test_detect detect/test_adaptation.cpp detect/test_methods.cpp)

@@ -104,11 +104,12 @@ void write_tables(const json& summary, const std::filesystem::path& path) {
 // image's rank, one curve per run, drawn by gnuplot.
 void write_observer_graph(const std::vector<RunOutcome>& runs, const std::string& measure,
                           const std::filesystem::path& dir) {
-  std::string plot = "plot ";
+  std::string plot;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& values = measure == "cd"   ? runs[k].local_cd
                          : measure == "fa" ? runs[k].local_fa
                                            : runs[k].local_mcc;
+    if (values.empty()) continue;  // e.g. local cd of a run without images with smoke
     std::vector<double> sorted = values;
     std::sort(sorted.begin(), sorted.end());
     const std::string data =
@@ -116,9 +117,14 @@ void write_observer_graph(const std::vector<RunOutcome>& runs, const std::string
     std::ofstream out(dir / data);
     for (std::size_t i = 0; i < sorted.size(); ++i)
       out << i << " " << sorted[i] << "\n";
-    plot += std::string(k ? ", " : "") + "'" + (dir / data).string() + "' with lines lw 2 title '" +
-            runs[k].method + " " + runs[k].variant + "'";
+    plot += std::string(plot.empty() ? "plot " : ", ") + "'" + (dir / data).string() +
+            "' with lines lw 2 title '" + runs[k].method + " " + runs[k].variant + "'";
   }
+  // Gnuplot refuses a plot without points: an empty frame that says why.
+  if (plot.empty())
+    plot =
+        "set label 1 'no images for this measure' at graph 0.5,0.5 center\n"
+        "set xrange [0:1]\nplot 2 notitle";
   const auto script = dir / ("observer_" + measure + ".gp");
   std::ofstream gp(script);
   gp << "set terminal png size 900,600\nset output '"

@@ -160,6 +160,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   ss->add_option("--terrain-size", suite_args.terrain_size_posts, "terrain posts per side")
       ->capture_default_str();
+  ss->add_option("--real-site", suite_args.real_site,
+                 "also sequences on a real site (e.g. examples/pfaender.toml)")
+      ->check(CLI::ExistingFile);
+  ss->add_option("--real-dem", suite_args.real_dem, "the real site's DEM (with --real-site)")
+      ->check(CLI::ExistingFile);
+  ss->add_option("--real-sequences", suite_args.real_sequences, "sequences on the real site")
+      ->capture_default_str();
+  ss->add_option("--real-smoke-sequences", suite_args.real_smoke_sequences, "of which with smoke")
+      ->capture_default_str();
   sm->require_subcommand(0, 1);
 
   CLI11_PARSE(app, argc, argv);
@@ -184,7 +193,13 @@ int main(int argc, char** argv) {
     if (e->parsed()) return maps_export(exp, std::cout);
     if (f->parsed()) return risk_fwi(fwi, std::cout);
     if (di->parsed()) return dataset_import(import_args, std::cout);
-    if (ss->parsed()) return sim_suite(suite_args, std::cout);
+    if (ss->parsed()) {
+      if (suite_args.real_site.has_value() != suite_args.real_dem.has_value()) {
+        std::cerr << "vigil: error: --real-site and --real-dem go together\n";
+        return 2;
+      }
+      return sim_suite(suite_args, std::cout);
+    }
     if (sm->parsed()) {
       if (sim_args.site_path.empty() || sim_args.dem_paths.empty() ||
           sim_args.scenario_path.empty() || sim_args.out_dir.empty()) {

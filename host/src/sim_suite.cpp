@@ -2,6 +2,7 @@
 // maps, and sequences with smoke from 1 km to beyond 10 km and false-alarm phenomena.
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -31,6 +32,14 @@ struct Planned {
   sim::SceneSpec scene;
 };
 
+// A site of the suite with its maps: the generated terrain, or the real DEM.
+struct SuiteSite {
+  LoadedSite site;
+  std::string maps_name;  // the store's file name in the suite directory
+  std::vector<maps::PresetMaps> preset_maps;
+  std::vector<maps::Camera> cameras;
+};
+
 // A ground pixel of the preset within the distance band, well inside the image (the plume rises
 // from it); nullopt when the view has none.
 std::optional<std::size_t> pick_source(const maps::PresetMaps& m, double lo, double hi,
@@ -47,18 +56,15 @@ std::optional<std::size_t> pick_source(const maps::PresetMaps& m, double lo, dou
   return std::nullopt;
 }
 
-}  // namespace
-
-int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
-  const fs::path dir = args.out_dir;
-  const std::string dem = (dir / "terrain" / "terrain.tif").string();
-  const std::string site_file = (dir / "terrain" / "terrain.site.toml").string();
-  const std::string db = (dir / "maps.db").string();
+// Builds the site's maps and FRI into DIR/maps_name and loads them back for rendering.
+SuiteSite prepare_site(const fs::path& dir, const std::string& site_file, const std::string& dem,
+                       const std::string& layers, const std::string& weather,
+                       const std::string& maps_name) {
+  const std::string db = (dir / maps_name).string();
   std::error_code ignored;
   for (const char* suffix : {"", "-wal", "-shm"})
     fs::remove(db + suffix, ignored);
   std::ostringstream quiet;
-  terrain_generate({dem, args.seed, args.terrain_size_posts, 30.0}, quiet);
   MapsBuildArgs build;
   build.site_path = site_file;
   build.dem_paths = {dem};
@@ -68,30 +74,35 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
   // The fire risk index layer, so the adaptive variants' FRI verification has its map (§5).
   RiskBuildArgs risk;
   risk.db_path = db;
-  risk.layers_path = (dir / "terrain" / "terrain.layers.toml").string();
-  risk.weather_path = (dir / "terrain" / "terrain.weather.csv").string();
+  risk.layers_path = layers;
+  risk.weather_path = weather;
   risk_build(risk, quiet);
 
-  const LoadedSite site = load_site(parse_site_file(site_file), {dem}, std::nullopt);
-  const auto& camera_config = site.config.cameras.front();
+  SuiteSite out{load_site(parse_site_file(site_file), {dem}, std::nullopt), maps_name, {}, {}};
+  const auto& camera_config = out.site.config.cameras.front();
   auto store = storage::MapStore::open_read_only(db);
-  std::vector<maps::PresetMaps> preset_maps;
-  std::vector<maps::Camera> cameras;
   for (const auto& p : camera_config.presets) {
-    preset_maps.push_back(storage::preset_maps_from_layers(
+    out.preset_maps.push_back(storage::preset_maps_from_layers(
         store.read_layers(camera_config.id, p.id, storage::kGeometryKind)));
-    cameras.emplace_back(camera_config.intrinsics_for(p), p.orientation,
-                         maps::Vec3(0, 0, site.camera_z_m));
+    out.cameras.emplace_back(camera_config.intrinsics_for(p), p.orientation,
+                             maps::Vec3(0, 0, out.site.camera_z_m));
   }
+  return out;
+}
 
+// `count` sequences of the site's first camera, the first `smoke` of them with a plume, named
+// prefix + smoke|clear + number; seeds drawn from `seed` and the sequence number.
+std::vector<Planned> plan_sequences(const SuiteSite& where, const std::string& prefix, int first,
+                                    int count, int smoke_count, std::uint64_t seed_base) {
+  const auto& camera_config = where.site.config.cameras.front();
   std::vector<Planned> plan;
-  for (int s = 0; s < args.sequences; ++s) {
-    const std::uint64_t seed = maps::mix(args.seed * 1000003 + std::uint64_t(s));
+  for (int s = first; s < first + count; ++s) {
+    const std::uint64_t seed = maps::mix(seed_base * 1000003 + std::uint64_t(s));
     const std::size_t preset = std::size_t(s) % camera_config.presets.size();
-    const bool smoke = s < args.smoke_sequences;
+    const bool smoke = s - first < smoke_count;
     Planned p;
-    char id[32];
-    std::snprintf(id, sizeof id, "%s%02d", smoke ? "smoke" : "clear", s);
+    char id[48];
+    std::snprintf(id, sizeof id, "%s%s%02d", prefix.c_str(), smoke ? "smoke" : "clear", s);
     p.id = id;
     p.preset = camera_config.presets[preset].id;
     auto& scene = p.scene;
@@ -113,10 +124,10 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
       // sequence: the suite keeps its shape.
       std::optional<std::size_t> pixel;
       for (double widen = 1.0; !pixel && widen < 64.0; widen *= 2.0)
-        pixel = pick_source(preset_maps[preset], band[0] / widen, band[1] * widen, seed);
+        pixel = pick_source(where.preset_maps[preset], band[0] / widen, band[1] * widen, seed);
       if (!pixel) throw ConfigError("preset " + p.preset + " sees no terrain for a plume");
-      const auto en = site.terrain.frame.forward(preset_maps[preset].lat_deg[*pixel],
-                                                 preset_maps[preset].lon_deg[*pixel]);
+      const auto en = where.site.terrain.frame.forward(where.preset_maps[preset].lat_deg[*pixel],
+                                                       where.preset_maps[preset].lon_deg[*pixel]);
       sim::PlumeSpec plume;
       plume.east_m = en.x();
       plume.north_m = en.y();
@@ -133,25 +144,66 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
     }
     plan.push_back(std::move(p));
   }
+  return plan;
+}
+
+struct Job {
+  const SuiteSite* where;
+  Planned planned;
+};
+
+}  // namespace
+
+int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
+  const fs::path dir = args.out_dir;
+  const std::string dem = (dir / "terrain" / "terrain.tif").string();
+  std::ostringstream quiet;
+  terrain_generate({dem, args.seed, args.terrain_size_posts, 30.0}, quiet);
+  const std::string weather = (dir / "terrain" / "terrain.weather.csv").string();
+  std::vector<SuiteSite> sites;
+  sites.push_back(prepare_site(dir, (dir / "terrain" / "terrain.site.toml").string(), dem,
+                               (dir / "terrain" / "terrain.layers.toml").string(), weather,
+                               "maps.db"));
+  if (args.real_site) {
+    // The real DEM's fire risk from its terrain alone (slope, aspect, elevation; no fuel or
+    // roads known), under the synthetic sample weather: docs/SIMULATOR.md.
+    const fs::path layers = dir / "real" / "real.layers.toml";
+    fs::create_directories(layers.parent_path());
+    std::ofstream(layers) << "# Fire risk of the real site from its DEM only (no GIS layers).\n"
+                          << "[terrain]\ndem = \"" << fs::absolute(*args.real_dem).string()
+                          << "\"\n";
+    sites.push_back(prepare_site(dir, *args.real_site, *args.real_dem, layers.string(), weather,
+                                 "real-maps.db"));
+  }
+  std::vector<Job> jobs;
+  for (auto& p : plan_sequences(sites[0], "", 0, args.sequences, args.smoke_sequences, args.seed))
+    jobs.push_back({&sites[0], std::move(p)});
+  if (sites.size() > 1)
+    for (auto& p : plan_sequences(sites[1], "real-", args.sequences, args.real_sequences,
+                                  args.real_smoke_sequences, args.seed))
+      jobs.push_back({&sites[1], std::move(p)});
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<int> smoke_frames(plan.size());
+  std::vector<int> smoke_frames(jobs.size());
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t k = 0; k < plan.size(); ++k) {
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    const SuiteSite& where = *jobs[k].where;
+    const Planned& planned = jobs[k].planned;
+    const auto& camera_config = where.site.config.cameras.front();
     const std::size_t preset =
         std::size_t(std::find_if(camera_config.presets.begin(), camera_config.presets.end(),
-                                 [&](const auto& p) { return p.id == plan[k].preset; }) -
+                                 [&](const auto& p) { return p.id == planned.preset; }) -
                     camera_config.presets.begin());
-    const sim::SceneRenderer renderer(cameras[preset], preset_maps[preset], site.terrain,
-                                      plan[k].scene);
-    smoke_frames[k] =
-        write_sequence(renderer,
-                       {plan[k].id,
-                        args.frames,
-                        1.0,
-                        80,
-                        {site.config.id, camera_config.id, plan[k].preset, "../maps.db"}},
-                       dir / plan[k].id);
+    const sim::SceneRenderer renderer(where.cameras[preset], where.preset_maps[preset],
+                                      where.site.terrain, planned.scene);
+    smoke_frames[k] = write_sequence(
+        renderer,
+        {planned.id,
+         args.frames,
+         1.0,
+         80,
+         {where.site.config.id, camera_config.id, planned.preset, "../" + where.maps_name}},
+        dir / planned.id);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -160,11 +212,15 @@ int sim_suite(const SimSuiteArgs& args, std::ostream& out) {
     total_smoke += f;
     with_smoke += f > 0;
   }
-  const int frames = int(plan.size()) * args.frames;
-  out << "suite " << dir.string() << " (seed " << args.seed << "): " << plan.size()
-      << " sequences (" << with_smoke << " with smoke), " << frames << " frames (" << total_smoke
-      << " with smoke), rendered in " << std::fixed << std::setprecision(1) << seconds << " s ("
-      << frames / std::max(seconds, 1e-9) << " frames/s); maps " << db << "\n";
+  const int frames = int(jobs.size()) * args.frames;
+  out << "suite " << dir.string() << " (seed " << args.seed << "): " << jobs.size()
+      << " sequences (" << with_smoke << " with smoke";
+  if (sites.size() > 1)
+    out << "; " << args.real_sequences << " on " << sites[1].site.config.id << ", "
+        << fs::path(*args.real_dem).filename().string();
+  out << "), " << frames << " frames (" << total_smoke << " with smoke), rendered in " << std::fixed
+      << std::setprecision(1) << seconds << " s (" << frames / std::max(seconds, 1e-9)
+      << " frames/s); maps " << (dir / "maps.db").string() << "\n";
   return 0;
 }
 

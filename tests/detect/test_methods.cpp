@@ -11,12 +11,15 @@ using vigil::test::flat_maps;
 namespace {
 
 const cv::Size kSize(320, 240);
-const cv::Point kSource(160, 150);
+const int kBaseRow = 160;
+const cv::Point kSource(160, 145);  // inside the plume from its first frame on
 
-// A plume appearing at t = 10 s with a radius of 8 px, growing by 0.5 px per second, at 1 fps.
+// A plume appearing at t = 10 s with a radius of 8 px, growing by 0.5 px per second at 1 fps,
+// upwards: its base stays on row 160, as smoke rises from a fixed source.
 cv::Mat plume_frame(const cv::Mat& bg, int k, double opacity) {
   cv::Mat frame = bg;
-  if (k >= 10) frame = vigil::test::with_plume(bg, kSource, 8 + (k - 10) / 2, opacity);
+  const int radius = 8 + (k - 10) / 2;
+  if (k >= 10) frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, opacity);
   return vigil::test::with_noise(frame, k);
 }
 
@@ -79,6 +82,22 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   water.pixel_class.setTo(3);
   auto on_water = make(Method::m3, Variant::adaptive, water);
   CHECK(run(*on_water, 40, 0.65).alarm_frames == 0);
+}
+
+TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow does, is no alarm",
+          "[detect][m3]") {
+  auto d = make(Method::m3, Variant::standard);
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  int alarms = 0;
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat frame = bg;
+    const int radius = 10 + (k - 10) / 2;  // grows, and its base stays on row 170
+    if (k >= 10)
+      frame = vigil::test::with_plume(bg, {40 + 6 * (k - 10), 170 - radius}, radius, 0.65);
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+      alarms += r.alarm;
+  }
+  CHECK(alarms == 0);
 }
 
 TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm", "[detect][m2]") {

@@ -199,6 +199,16 @@ TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
   CHECK_THAT(text, Catch::Contains("| floor - standard | 1 | 0 | 1500 |"));
 }
 
+TEST_CASE("a report without images with smoke still draws its graphs", "[runner]") {
+  vigil::test::TempDir dir;
+  const RunOutcome run =
+      run_evaluation({quiet_sequence(dir.path() / "q")}, "floor", "standard", floor_factory(), {});
+  CHECK(run.local_cd.empty());
+  write_report({run}, dir.path() / "report");
+  CHECK(fs::file_size(dir.path() / "report/observer_cd.png") > 1000);
+  CHECK(fs::file_size(dir.path() / "report/observer_fa.png") > 1000);
+}
+
 TEST_CASE("vigil dataset import and vigil eval with the floor", "[eval][cli]") {
   vigil::test::TempDir dir;
   const Dataset s = smoke_sequence(dir.path() / "suite/s");

@@ -73,6 +73,37 @@ TEST_CASE("a small suite has the requested shape, and its seed decides its bytes
   CHECK(read_bytes(dir.path() / "a" / frame) != read_bytes(dir.path() / "c" / frame));
 }
 
+TEST_CASE("the suite adds sequences on the real DEM, with their own maps", "[sim][cli][real]") {
+  const std::string dem = vigil::test::shared_data("dem/N47E009.hgt");
+  if (dem.empty()) {
+    WARN("SKIPPED: ../shared/data/dem/N47E009.hgt is absent; no real-DEM sequences");
+    return;
+  }
+  vigil::test::TempDir dir;
+  const auto suite =
+      run_command(kVigil + " sim suite --out " + dir.file("s") +
+                  " --sequences 1 --smoke-sequences 1 --frames 60 --terrain-size 400 --real-site " +
+                  VIGIL_EXAMPLES_DIR + "/pfaender.toml --real-dem " + dem +
+                  " --real-sequences 2 --real-smoke-sequences 1");
+  INFO(suite.output);
+  REQUIRE(suite.exit_code == 0);
+  CHECK_THAT(suite.output, Catch::Contains("3 sequences (2 with smoke; 2 on pfaender"));
+  const auto m = nlohmann::json::parse(std::ifstream(dir.path() / "s/real-smoke01/manifest.json"));
+  CHECK(m["source"]["site"] == "pfaender");
+  CHECK(m["source"]["maps"] == "../real-maps.db");
+  int smoke = 0;
+  for (const auto& f : m["frames"])
+    smoke += f["smoke"].get<bool>();
+  CHECK(smoke > 0);
+  // The real site's maps carry an FRI layer, so the adaptive variants run on it too.
+  const auto eval = run_command(kVigil + " eval --dataset " + dir.file("s/real-smoke01") +
+                                " --method m2 --variant adaptive --out " + dir.file("r"));
+  INFO(eval.output);
+  CHECK(eval.exit_code == 0);
+  CHECK_THAT(run_command(kVigil + " eval --dataset " + dir.file("s") + " --set bad").output,
+             Catch::Contains("--out"));
+}
+
 TEST_CASE("bad scenarios name the file, the line and the problem", "[sim][cli]") {
   vigil::test::TempDir dir;
   REQUIRE(

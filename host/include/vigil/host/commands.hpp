@@ -97,6 +97,10 @@ struct SimSuiteArgs {
   int smoke_sequences = 16;  // 16 with smoke,
   int frames = 130;          // about 3000 frames at 1 fps
   int terrain_size_posts = 2000;
+  // Sequences on a real DEM as well (the shared SRTM tile with examples/pfaender.toml), with
+  // their own map store real-maps.db.
+  std::optional<std::string> real_site, real_dem;
+  int real_sequences = 4, real_smoke_sequences = 3;
 };
 int sim_suite(const SimSuiteArgs& args, std::ostream& out);
 
