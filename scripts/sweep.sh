@@ -30,13 +30,14 @@ PY
   rm -rf "${out:?}/$name"  # keep the table, not the masks
 }
 
-# Method 1: the vote needed and the frames that confirm it. Method 3: the share of pixels of
-# smoke colour and the frames that confirm. Method 2: the blue rise over its reference.
-for n in 3 6; do
-  for vote in 4 5; do run m1 "confirm_frames=$n" "vote_min=$vote"; done
-  for share in 0.3 0.5; do run m3 "confirm_frames=$((n - 1))" "colour_fraction_min=$share"; done
+# Method 1: the frames that confirm its vote (a first pass showed vote_min = 5 far worse than 4
+# at any confirmation). Method 3: the frames that confirm and the share of pixels of smoke
+# colour. Method 2: the blue rise over its reference.
+for n in 3 6 9; do run m1 "confirm_frames=$n"; done
+for n in 2 5 8; do
+  for share in 0.2 0.3; do run m3 "confirm_frames=$n" "colour_fraction_min=$share"; done
 done
-for b in 3 4 6; do run m2 "blue_rise=$b"; done
+for b in 4 6 8; do run m2 "blue_rise=$b"; done
 
 column -s, -t "$table"
 echo "best per method (global MCC):"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace vigil::detect {
 
@@ -31,24 +32,54 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
     float* __restrict bg = background_.ptr<float>(v);
     float* __restrict th = threshold_.ptr<float>(v);
     std::uint8_t* __restrict fg = foreground.ptr(v);
-    // Branch-free so that the compiler vectorises the row.
-    for (int u = 0; u < luma.cols; ++u) {
-      const float i = in[u], b = gain * bg[u], thr = th[u];
+    int u = 0;
+#if CV_SIMD128
+    // Four pixels at a time with OpenCV's universal intrinsics (SSE2 here, NEON on the mast):
+    // the same arithmetic as the scalar tail below.
+    const cv::v_float32x4 v_gain = cv::v_setall_f32(gain), v_a = cv::v_setall_f32(a);
+    const cv::v_float32x4 v_c = cv::v_setall_f32((1 - a) * c);
+    const cv::v_float32x4 v_rate_bg = cv::v_setall_f32(1 - a),
+                          v_rate_fg = cv::v_setall_f32(1 - a_fg);
+    const cv::v_float32x4 v_zero = cv::v_setzero_f32();
+    const cv::v_float32x4 v_min = cv::v_setall_f32(t_min), v_max = cv::v_setall_f32(t_max);
+    const cv::v_float32x4 v_two_frame = three ? v_zero : (v_zero == v_zero);  // all ones
+    const auto load = [](const std::uint8_t* p) {
+      return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(p)));
+    };
+    for (; u + 4 <= luma.cols; u += 4) {
+      const cv::v_float32x4 i = load(in + u), p1 = load(prev + u), p2 = load(prev2 + u);
+      const cv::v_float32x4 b = cv::v_load(bg + u) * v_gain, thr = cv::v_load(th + u);
+      const cv::v_float32x4 t = thr * cv::v_load(scale + u);
+      const cv::v_float32x4 moving =
+          (cv::v_absdiff(i, p1) > t) & ((cv::v_absdiff(i, p2) > t) | v_two_frame);
+      const cv::v_float32x4 diff = cv::v_absdiff(i, b);
+      const cv::v_float32x4 is_fg = diff > t;
+      const cv::v_float32x4 rate =
+          cv::v_select(moving, v_zero, cv::v_select(is_fg, v_rate_fg, v_rate_bg));
+      cv::v_store(bg + u, cv::v_muladd(rate, i - b, b));
+      const cv::v_float32x4 t_new = cv::v_min(cv::v_max(v_a * thr + v_c * diff, v_min), v_max);
+      cv::v_store(th + u, cv::v_select(moving | is_fg, thr, t_new));
+      const int bits = cv::v_signmask(is_fg);
+      for (int k = 0; k < 4; ++k)
+        fg[u + k] = (bits >> k) & 1 ? 255 : 0;
+    }
+#endif
+    for (; u < luma.cols; ++u) {
+      const float i = in[u], p1 = prev[u], p2 = prev2[u];
+      const float b = gain * bg[u], thr = th[u];
       const float t = thr * scale[u];
-      const bool moving =
-          (std::abs(i - float(prev[u])) > t) & (!three | (std::abs(i - float(prev2[u])) > t));
+      const bool moving = (std::abs(i - p1) > t) && (!three || std::abs(i - p2) > t);
       const float diff = std::abs(i - b);
       const bool is_fg = diff > t;
       fg[u] = is_fg ? 255 : 0;
       // Stationary: background follows (slowly where foreground); threshold only where
       // background. Moving: both kept.
-      const float rate = moving ? 0.0f : is_fg ? 1 - a_fg : 1 - a;
+      const float rate = moving ? 0.0f : (is_fg ? 1 - a_fg : 1 - a);
       bg[u] = b + rate * (i - b);
-      const float t_new = std::clamp(a * thr + (1 - a) * c * diff, t_min, t_max);
-      th[u] = (moving | is_fg) ? thr : t_new;
-      prev2[u] = prev[u];
-      prev[u] = in[u];
+      th[u] = (moving || is_fg) ? thr : std::clamp(a * thr + (1 - a) * c * diff, t_min, t_max);
     }
+    std::copy(prev, prev + luma.cols, prev2);
+    std::copy(in, in + luma.cols, prev);
   }
 }
 

@@ -88,71 +88,46 @@ int convex_lines(const cv::Mat1b& mask, int max_gap_px) {
 
 std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels, int merge_gap_px,
                                      ComponentScratch& scratch) {
-  const int n = cv::connectedComponentsWithStats(foreground, scratch.labels, scratch.stats,
-                                                 scratch.centroids, 8, CV_32S);
-  const cv::Mat& labels = scratch.labels;
-  const cv::Mat& stats = scratch.stats;
-  struct Group {
-    cv::Rect box;
-    std::vector<int> labels;
-    int pixels = 0;
-  };
-  std::vector<Group> groups;
+  std::vector<Candidate> out;
+  if (cv::countNonZero(foreground) == 0) return out;
+  // Outer contours give each 8-connected component's box in one pass over the mask, far faster
+  // than labelling every pixel of a sparse 1080p mask.
+  cv::findContours(foreground, scratch.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   // Specks far below the minimum cannot make a candidate alone; dropping them first keeps the
   // merge cheap and keeps scattered noise from adding up to a region.
   const int speck = std::max(2, min_pixels / 4);
-  for (int k = 1; k < n; ++k)
-    if (stats.at<int>(k, cv::CC_STAT_AREA) >= speck)
-      groups.push_back(
-          {cv::Rect(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-                    stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT)),
-           {k},
-           stats.at<int>(k, cv::CC_STAT_AREA)});
-  constexpr std::size_t kMaxGroups = 400;
-  if (groups.size() > kMaxGroups) {
-    std::partial_sort(groups.begin(), groups.begin() + kMaxGroups, groups.end(),
-                      [](const Group& a, const Group& b) { return a.pixels > b.pixels; });
-    groups.resize(kMaxGroups);
+  std::vector<cv::Rect> boxes;
+  for (const auto& contour : scratch.contours) {
+    const cv::Rect box = cv::boundingRect(contour);
+    if (box.area() >= speck) boxes.push_back(box);
   }
-  // Merge groups whose boxes, grown by the gap, touch; repeat until nothing changes. The number of
-  // components is small after the caller's thresholds, so the quadratic pass is cheap.
+  constexpr std::size_t kMaxGroups = 400;
+  if (boxes.size() > kMaxGroups) {
+    std::partial_sort(boxes.begin(), boxes.begin() + kMaxGroups, boxes.end(),
+                      [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
+    boxes.resize(kMaxGroups);
+  }
+  // Merge boxes that, grown by the gap, touch; repeat until nothing changes. After the merge the
+  // grown boxes are disjoint, so each box holds the pixels of its own group only (and specks).
   for (bool merged = true; merged;) {
     merged = false;
-    for (std::size_t i = 0; i < groups.size() && !merged; ++i)
-      for (std::size_t j = i + 1; j < groups.size(); ++j) {
-        const cv::Rect grown(groups[i].box.x - merge_gap_px, groups[i].box.y - merge_gap_px,
-                             groups[i].box.width + 2 * merge_gap_px,
-                             groups[i].box.height + 2 * merge_gap_px);
-        if ((grown & groups[j].box).empty()) continue;
-        groups[i].box |= groups[j].box;
-        groups[i].labels.insert(groups[i].labels.end(), groups[j].labels.begin(),
-                                groups[j].labels.end());
-        groups[i].pixels += groups[j].pixels;
-        groups.erase(groups.begin() + std::ptrdiff_t(j));
+    for (std::size_t i = 0; i < boxes.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < boxes.size(); ++j) {
+        const cv::Rect grown(boxes[i].x - merge_gap_px, boxes[i].y - merge_gap_px,
+                             boxes[i].width + 2 * merge_gap_px, boxes[i].height + 2 * merge_gap_px);
+        if ((grown & boxes[j]).empty()) continue;
+        boxes[i] |= boxes[j];
+        boxes.erase(boxes.begin() + std::ptrdiff_t(j));
         merged = true;
         break;
       }
   }
-  std::vector<Candidate> out;
-  std::vector<int> group_of(std::size_t(n), -1);  // label -> candidate
-  for (const auto& g : groups) {
-    if (g.pixels < min_pixels) continue;
-    for (int l : g.labels)
-      group_of[std::size_t(l)] = int(out.size());
+  for (const auto& box : boxes) {
     Candidate c;
-    c.bbox = g.box;
-    c.pixel_count = g.pixels;
-    c.mask = cv::Mat1b(g.box.size(), std::uint8_t(0));
-    out.push_back(std::move(c));
-  }
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    Candidate& c = out[k];
-    for (int y = 0; y < c.bbox.height; ++y) {
-      const int* l = labels.ptr<int>(c.bbox.y + y) + c.bbox.x;
-      std::uint8_t* m = c.mask.ptr(y);
-      for (int x = 0; x < c.bbox.width; ++x)
-        m[x] = group_of[std::size_t(l[x])] == int(k) ? 255 : 0;
-    }
+    c.bbox = box;
+    c.mask = foreground(box).clone();
+    c.pixel_count = cv::countNonZero(c.mask);
+    if (c.pixel_count >= min_pixels) out.push_back(std::move(c));
   }
   return out;
 }

@@ -68,6 +68,49 @@ TEST_CASE("an exposure step over the whole frame is not motion; the same step in
   CHECK(fg(45, 45) == 255);
 }
 
+TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "[detect]") {
+  // A reference written from ALGORITHMS.md A.1 (with the exposure gain), on an odd width so that
+  // both the four-pixel path and the scalar tail run.
+  const cv::Size size(103, 7);
+  const CollinsParams p;
+  CollinsBackground background(p);
+  cv::Mat1f ref_b, ref_t(size, float(p.t0_grey)), scale(size);
+  cv::randu(scale, 0.9, 1.1);
+  cv::Mat1b prev, prev2, fg;
+  cv::RNG rng(3);
+  for (int k = 0; k < 25; ++k) {
+    cv::Mat1b frame(size);
+    rng.fill(frame, cv::RNG::UNIFORM, 90, 110);
+    if (k > 10) frame(cv::Rect(20, 2, 30, 3)) += 25;  // something appears
+    background.apply(frame, scale, fg);
+    if (k == 0) {
+      frame.convertTo(ref_b, CV_32F);
+      prev = frame.clone();
+      prev2 = frame.clone();
+      continue;
+    }
+    const float gain = float(cv::mean(frame)[0] / cv::mean(ref_b)[0]);
+    for (int v = 0; v < size.height; ++v)
+      for (int u = 0; u < size.width; ++u) {
+        const float i = frame(v, u), b = gain * ref_b(v, u), t = ref_t(v, u) * scale(v, u);
+        const bool moving = std::abs(i - prev(v, u)) > t && std::abs(i - prev2(v, u)) > t;
+        const bool is_fg = std::abs(i - b) > t;
+        INFO("frame " << k << " pixel " << u << "," << v);
+        REQUIRE((fg(v, u) == 255) == is_fg);
+        ref_b(v, u) =
+            moving ? b : b + float(is_fg ? 1 - p.alpha_foreground : 1 - p.alpha) * (i - b);
+        if (!moving && !is_fg)
+          ref_t(v, u) =
+              std::clamp(float(p.alpha * ref_t(v, u) + (1 - p.alpha) * p.c * std::abs(i - b)),
+                         float(p.t_min_grey), float(p.t_max_grey));
+      }
+    prev.copyTo(prev2);
+    frame.copyTo(prev);
+    CHECK(cv::norm(background.background(), ref_b, cv::NORM_INF) < 1e-3);
+  }
+  CHECK(cv::countNonZero(fg) > 0);
+}
+
 TEST_CASE("the distance blur attenuates near horizontal jitter and keeps a rising plume",
           "[detect]") {
   const cv::Size size(200, 120);

@@ -35,9 +35,9 @@ struct Candidate {
 
 // 8-connected components of a 0/255 mask with at least min_pixels pixels; components whose boxes
 // are within merge_gap_px of each other are one candidate (a plume torn by noise stays one).
-// The scratch keeps the label buffers from frame to frame.
+// The scratch keeps the contour buffers from frame to frame.
 struct ComponentScratch {
-  cv::Mat labels, stats, centroids;
+  std::vector<std::vector<cv::Point>> contours;
 };
 std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels, int merge_gap_px,
                                      ComponentScratch& scratch);
