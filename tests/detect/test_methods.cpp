@@ -70,6 +70,24 @@ TEST_CASE("Method 1 finds a slowly growing translucent plume and nothing in a st
   CHECK(d->name() == "m1-standard");
 }
 
+TEST_CASE("Method 1's boundary flicker counts at 10 fps and not at 1 fps", "[detect][m1]") {
+  // A plume whose edge wavers by 2 px from frame to frame.
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  auto flicker_seen = [&](double fps) {
+    auto d = make(Method::m1, Variant::standard);
+    bool seen = false;
+    for (int k = 0; k < 60; ++k) {
+      const int radius = k < 10 ? 0 : 12 + (k % 2) * 2;
+      cv::Mat frame = radius ? vigil::test::with_plume(bg, {160, 140}, radius, 0.5) : bg;
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k / fps).regions)
+        seen = seen || (r.stages_passed & stage::flicker);
+    }
+    return seen;
+  };
+  CHECK(flicker_seen(10.0));
+  CHECK_FALSE(flicker_seen(1.0));
+}
+
 TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[detect][m3]") {
   auto d = make(Method::m3, Variant::standard);
   const Outcome o = run(*d, 40, 0.65);
