@@ -60,9 +60,11 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
                                    const AdaptationSwitches& switches,
                                    const AdaptationParams& params, bool blur_allowed) {
   ParameterMaps out;
-  out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
-  out.blur_radius_px = cv::Mat1b(frame_size, std::uint8_t(0));
-  if (maps.empty()) return out;
+  // Only the maps an adaptation uses are allocated (a 1080p float map is 8 MB).
+  const bool blur = switches.blur && blur_allowed;
+  if (maps.empty() || !(switches.motion_threshold || blur)) return out;
+  if (switches.motion_threshold) out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
+  if (blur) out.blur_radius_px = cv::Mat1b(frame_size, std::uint8_t(0));
   std::vector<float> ground;
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u)
@@ -89,13 +91,13 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
             std::clamp(1.0 - 2.0 * (std::log(std::max(d, 1.0)) - log_min) / log_span, -1.0, 1.0);
         out.threshold_scale(v, u) = float(1.0 + paper::kThresholdScaleMax * g);
       }
-      if (switches.blur && blur_allowed && has_ground(c)) {
+      if (blur && has_ground(c)) {
         // A.5.2: length L = clamp(round(L_max D_ref / D), 1, L_max); radius (L - 1) / 2.
         const double length = std::clamp(std::round(blur_max * d_ref / d), 1.0, blur_max);
         out.blur_radius_px(v, u) = std::uint8_t((int(length) - 1) / 2);
       }
     }
-  out.blur_active = cv::countNonZero(out.blur_radius_px) > 0;
+  out.blur_active = blur && cv::countNonZero(out.blur_radius_px) > 0;
   return out;
 }
 

@@ -24,11 +24,14 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
   const double mean_bg = cv::mean(background_)[0];
   const float gain =
       params_.gain_compensation && mean_bg > 1.0 ? float(cv::mean(luma)[0] / mean_bg) : 1.0f;
+  if (!threshold_scale.empty()) CV_Assert(threshold_scale.size() == luma.size());
+  ones_.resize(std::size_t(luma.cols), 1.0f);  // the scale of every row when none is given
   for (int v = 0; v < luma.rows; ++v) {
     const std::uint8_t* __restrict in = luma.ptr(v);
     std::uint8_t* __restrict prev = previous_.ptr(v);
     std::uint8_t* __restrict prev2 = before_previous_.ptr(v);
-    const float* __restrict scale = threshold_scale.ptr<float>(v);
+    const float* __restrict scale =
+        threshold_scale.empty() ? ones_.data() : threshold_scale.ptr<float>(v);
     float* __restrict bg = background_.ptr<float>(v);
     float* __restrict th = threshold_.ptr<float>(v);
     std::uint8_t* __restrict fg = foreground.ptr(v);

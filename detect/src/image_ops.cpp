@@ -10,9 +10,12 @@ namespace vigil::detect {
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch) {
   // Whole-plane operations (SIMD in OpenCV) into buffers kept from frame to frame: fresh 1080p
-  // buffers every frame would cost a page fault per 4 KB.
-  cv::cvtColor(bgr, scratch.ycrcb, cv::COLOR_BGR2YCrCb);
-  cv::extractChannel(scratch.ycrcb, luma, 0);
+  // buffers every frame would cost a page fault per 4 KB. Chroma at half resolution: it is only
+  // averaged over regions, and a quarter of the pixels is a quarter of the memory.
+  cv::cvtColor(bgr, luma, cv::COLOR_BGR2GRAY);  // the weights of Y in YCrCb
+  cv::resize(bgr, scratch.half, cv::Size((bgr.cols + 1) / 2, (bgr.rows + 1) / 2), 0, 0,
+             cv::INTER_AREA);
+  cv::cvtColor(scratch.half, scratch.ycrcb, cv::COLOR_BGR2YCrCb);
   cv::extractChannel(scratch.ycrcb, scratch.cr, 1);
   cv::extractChannel(scratch.ycrcb, scratch.cb, 2);
   cv::absdiff(scratch.cr, cv::Scalar::all(128), scratch.cr);

@@ -65,23 +65,30 @@ class Method1 final : public MethodBase {
 
  private:
   std::vector<Candidate> find_candidates(const FrameInput& in) override {
-    if (!previous_.empty()) {
-      std::swap(before_previous_, previous_);
-      std::swap(previous_, current_);
-    }
-    in.luma.copyTo(current_);
-    if (previous_.empty()) {
-      previous_ = current_.clone();
-      before_previous_ = current_.clone();
-    }
+    // Flicker needs I_n, I_n-1 and I_n-2: the background keeps the last two frames, so only the
+    // one before them is kept here (taken before the update moves it out).
+    if (background_.initialised()) background_.before_previous().copyTo(older_);
     background_.apply(in.luma, threshold_scale(), foreground_);
-    // The chroma background follows the luminance background's update rule (stationary pixels).
+    if (older_.empty()) older_ = in.luma.clone();
+    // The chroma background (half resolution, as the chroma plane) follows the luminance
+    // background's update rule: stationary pixels only.
     if (chroma_background_.empty()) in.chroma_saturation.convertTo(chroma_background_, CV_32F);
-    cv::bitwise_not(foreground_, not_foreground_);
+    cv::resize(foreground_, not_foreground_, in.chroma_saturation.size(), 0, 0, cv::INTER_NEAREST);
+    cv::bitwise_not(not_foreground_, not_foreground_);
     cv::accumulateWeighted(in.chroma_saturation, chroma_background_, 1 - p_.background.alpha,
                            not_foreground_);
     return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
                          components_scratch_);
+  }
+
+  // The mean of a half-resolution plane over a region's mask.
+  static double half_mean(const cv::Mat& plane, const Candidate& c) {
+    const cv::Rect half =
+        cv::Rect(c.bbox.x / 2, c.bbox.y / 2, (c.bbox.width + 1) / 2, (c.bbox.height + 1) / 2) &
+        cv::Rect(0, 0, plane.cols, plane.rows);
+    cv::Mat1b mask;
+    cv::resize(c.mask, mask, half.size(), 0, 0, cv::INTER_NEAREST);
+    return cv::mean(plane(half), mask)[0];
   }
 
   Verdict judge(const Candidate& c, const Track&, const FrameInput& in) override {
@@ -100,13 +107,13 @@ class Method1 final : public MethodBase {
         v.stages |= stage::energy;
       }
     }
-    const double chroma_now = cv::mean(in.chroma_saturation(c.bbox), c.mask)[0];
-    const double chroma_bg = cv::mean(chroma_background_(c.bbox), c.mask)[0];
+    const double chroma_now = half_mean(in.chroma_saturation, c);
+    const double chroma_bg = half_mean(chroma_background_, c);
     if (chroma_now < chroma_bg - p_.chroma_drop) {
       vote += 1;
       v.stages |= stage::chroma;
     }
-    if (in.fps >= p_.flicker_min_fps && boundary_flicker(c) > p_.flicker_min) {
+    if (in.fps >= p_.flicker_min_fps && boundary_flicker(c, in.luma) > p_.flicker_min) {
       vote += 1;
       v.stages |= stage::flicker;
     }
@@ -122,7 +129,7 @@ class Method1 final : public MethodBase {
 
   // A.1 step 4: high band of the half-band filter {-1/4, 1/2, -1/4} along time, on the region's
   // boundary pixels.
-  double boundary_flicker(const Candidate& c) const {
+  double boundary_flicker(const Candidate& c, const cv::Mat1b& luma) const {
     cv::Mat1b inner;
     cv::erode(c.mask, inner, cv::Mat());
     double sum = 0;
@@ -131,8 +138,8 @@ class Method1 final : public MethodBase {
       for (int x = 0; x < c.mask.cols; ++x) {
         if (!c.mask(y, x) || inner(y, x)) continue;
         const int u = c.bbox.x + x, v = c.bbox.y + y;
-        sum += std::abs(-0.25 * current_(v, u) + 0.5 * previous_(v, u) -
-                        0.25 * before_previous_(v, u));
+        sum += std::abs(-0.25 * luma(v, u) + 0.5 * background_.before_previous()(v, u) -
+                        0.25 * older_(v, u));
         ++n;
       }
     return n ? sum / n : 0.0;
@@ -144,7 +151,7 @@ class Method1 final : public MethodBase {
   Method1Params p_;
   CollinsBackground background_;
   ComponentScratch components_scratch_;
-  cv::Mat1b foreground_, not_foreground_, current_, previous_, before_previous_;
+  cv::Mat1b foreground_, not_foreground_, older_;
   cv::Mat1f chroma_background_;
 };
 

@@ -56,8 +56,11 @@ class Method2 final : public MethodBase {
       binned_.convertTo(reference_, CV_32F);
       active_since_ = cv::Mat1f(bins, NAN);
       // The motion threshold's per-pixel scale (§5), averaged over each bin, computed once.
-      cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
-                 bin_scale_, bins, 0, 0, cv::INTER_AREA);
+      if (threshold_scale().empty())
+        bin_scale_ = cv::Mat1f(bins, 1.0f);
+      else
+        cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
+                   bin_scale_, bins, 0, 0, cv::INTER_AREA);
     }
     persistent_.create(bins);
     const float a = float(p_.reference_alpha);

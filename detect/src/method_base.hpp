@@ -15,7 +15,7 @@ namespace vigil::detect {
 struct FrameInput {
   const cv::Mat& bgr;
   const cv::Mat1b& luma;  // blurred by distance in the adaptive variant (Methods 1 and 3)
-  const cv::Mat1b& chroma_saturation;
+  const cv::Mat1b& chroma_saturation;  // half resolution (luma_and_chroma)
   double t_s;
   double fps;  // estimated from the frame times
 };

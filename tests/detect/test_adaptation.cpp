@@ -21,8 +21,8 @@ Region square_region(int side_px) {
 }
 
 // Frames of a static scene, then the same with a weak brightening of `step` grey levels.
-cv::Mat1b foreground_after_step(const cv::Mat1f& scale, double step, bool gain_compensation) {
-  const cv::Size size = scale.size();
+cv::Mat1b foreground_after_step(cv::Size size, const cv::Mat1f& scale, double step,
+                                bool gain_compensation) {
   CollinsBackground background({0.9, 0.995, 5.0, 6.0, 3.0, 60.0, true, gain_compensation});
   cv::Mat1b fg;
   for (int k = 0; k < 60; ++k)
@@ -43,21 +43,24 @@ TEST_CASE("the motion threshold: the same weak motion is found far and not near"
   CHECK(p.threshold_scale(0, 50) == Approx(1.0 + 0.1 * (1 - 2 * std::log10(5.5454545))));
   // T = 3 grey: a 3-grey step is above 0.9 T (far) and below 1.1 T (near).
   // (The step is the whole frame here, so the exposure compensation is off.)
-  const cv::Mat1b fg = foreground_after_step(p.threshold_scale, 3.0, false);
+  const cv::Mat1b fg = foreground_after_step(size, p.threshold_scale, 3.0, false);
   CHECK(fg(10, 95) == 255);
   CHECK(fg(10, 5) == 0);
-  // Without the adaptation neither side differs: the scale is one everywhere.
+  // Without the adaptation there is no scale map (one everywhere) and the step is seen alike.
   AdaptationSwitches off = AdaptationSwitches::none();
   const ParameterMaps flat = build_parameter_maps(maps, size, off, {}, true);
-  CHECK(cv::countNonZero(flat.threshold_scale != 1.0f) == 0);
+  CHECK(flat.threshold_scale.empty());
   CHECK_FALSE(flat.blur_active);
+  const cv::Mat1b same = foreground_after_step(size, cv::Mat1f(), 3.0, false);
+  CHECK(cv::countNonZero(same) == 0);  // 3 grey is not above T = 3 anywhere
+  CHECK(cv::countNonZero(foreground_after_step(size, cv::Mat1f(), 4.0, false)) == size.area());
 }
 
 TEST_CASE("an exposure step over the whole frame is not motion; the same step in a part is",
           "[detect]") {
   const cv::Mat1f ones(cv::Size(100, 100), 1.0f);
-  CHECK(cv::countNonZero(foreground_after_step(ones, 20.0, true)) == 0);
-  CHECK(cv::countNonZero(foreground_after_step(ones, 20.0, false)) == 100 * 100);
+  CHECK(cv::countNonZero(foreground_after_step(ones.size(), ones, 20.0, true)) == 0);
+  CHECK(cv::countNonZero(foreground_after_step(ones.size(), ones, 20.0, false)) == 100 * 100);
   CollinsBackground background({});
   cv::Mat1b fg, frame(100, 100, std::uint8_t(100));
   for (int k = 0; k < 30; ++k)
@@ -204,8 +207,10 @@ TEST_CASE("chroma saturation falls under grey smoke; convexity tells a disc from
   ColourScratch scratch;
   luma_and_chroma(bg, y0, c0, scratch);
   luma_and_chroma(smoky, y1, c1, scratch);
-  const cv::Rect centre(26, 26, 12, 12);
+  REQUIRE(c1.size() == cv::Size(32, 32));  // half resolution
+  const cv::Rect centre(13, 13, 6, 6);
   CHECK(cv::mean(c1(centre))[0] < cv::mean(c0(centre))[0] - 5);
+  CHECK(y1.size() == cv::Size(64, 64));
 
   cv::Mat1b disc(41, 41, std::uint8_t(0)), ring(41, 41, std::uint8_t(0));
   cv::circle(disc, {20, 20}, 20, 255, cv::FILLED);

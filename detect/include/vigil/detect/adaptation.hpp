@@ -18,9 +18,11 @@ void validate_maps(const SceneMaps& maps, cv::Size frame_size);
 
 struct ParameterMaps {
   // Multiplies the motion threshold: 1 + 0.10 g(x), g = +1 at the nearest ground, -1 at the
-  // farthest and in the sky (ALGORITHMS.md A.5.1). All ones when the adaptation is off.
+  // farthest and in the sky (ALGORITHMS.md A.5.1). Empty (= one everywhere) when the adaptation
+  // is off.
   cv::Mat1f threshold_scale;
-  // Radius r of the horizontal box blur (length 2r + 1) per pixel, 0 = none (A.5.2).
+  // Radius r of the horizontal box blur (length 2r + 1) per pixel, 0 = none (A.5.2); empty when
+  // the adaptation is off.
   cv::Mat1b blur_radius_px;
   bool blur_active = false;
 };

@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <vector>
+
 namespace vigil::detect {
 
 struct CollinsParams {
@@ -33,16 +35,19 @@ class CollinsBackground {
  public:
   explicit CollinsBackground(CollinsParams params) : params_(params) {}
   // Classifies the frame against the current background (foreground 255/0, same size), then
-  // updates the background and threshold. threshold_scale: per-pixel factor on T (all ones for
+  // updates the background and threshold. threshold_scale: per-pixel factor on T (empty = one, for
   // the standard variants).
   void apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale, cv::Mat1b& foreground);
   const cv::Mat1f& background() const { return background_; }
   bool initialised() const { return !background_.empty(); }
+  // The frame before the last one applied (I_n-1 after apply(I_n)).
+  const cv::Mat1b& before_previous() const { return before_previous_; }
 
  private:
   CollinsParams params_;
   cv::Mat1f background_, threshold_;
   cv::Mat1b previous_, before_previous_;
+  std::vector<float> ones_;
 };
 
 }  // namespace vigil::detect

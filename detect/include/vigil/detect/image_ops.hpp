@@ -10,9 +10,10 @@
 namespace vigil::detect {
 
 struct ColourScratch {
-  cv::Mat ycrcb, cr, cb;
+  cv::Mat half, ycrcb, cr, cb;
 };
-// Y (luma) and the chroma saturation |Cb - 128| + |Cr - 128| (0 = grey) of an 8-bit BGR frame.
+// Y (luma) and, at half resolution ((w + 1) / 2 x (h + 1) / 2), the chroma saturation
+// |Cb - 128| + |Cr - 128| (0 = grey) of an 8-bit BGR frame.
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch);
 
