@@ -98,7 +98,7 @@ std::vector<Planned> plan_sequences(const SuiteSite& where, const std::string& p
   std::vector<Planned> plan;
   for (int s = first; s < first + count; ++s) {
     const std::uint64_t seed = maps::mix(seed_base * 1000003 + std::uint64_t(s));
-    const std::size_t preset = std::size_t(s) % camera_config.presets.size();
+    std::size_t preset = std::size_t(s) % camera_config.presets.size();
     const bool smoke = s - first < smoke_count;
     Planned p;
     char id[48];
@@ -120,12 +120,20 @@ std::vector<Planned> plan_sequences(const SuiteSite& where, const std::string& p
     }
     if (smoke) {
       const auto& band = kBands[std::size_t(s) % std::size(kBands)];
-      // Where the view has no ground in the band (small terrains), widen it rather than lose the
-      // sequence: the suite keeps its shape.
+      // Where the sequence's preset has no ground in the band, the next preset that has is taken;
+      // only where none has (small terrains, a ridge in front of the mast) is the band widened
+      // rather than the sequence lost: the suite keeps its shape.
       std::optional<std::size_t> pixel;
+      const std::size_t presets = camera_config.presets.size();
       for (double widen = 1.0; !pixel && widen < 64.0; widen *= 2.0)
-        pixel = pick_source(where.preset_maps[preset], band[0] / widen, band[1] * widen, seed);
-      if (!pixel) throw ConfigError("preset " + p.preset + " sees no terrain for a plume");
+        for (std::size_t k = 0; k < presets && !pixel; ++k) {
+          const std::size_t candidate = (std::size_t(s) + k) % presets;
+          pixel = pick_source(where.preset_maps[candidate], band[0] / widen, band[1] * widen,
+                              seed);
+          if (pixel) preset = candidate;
+        }
+      if (!pixel) throw ConfigError("camera " + camera_config.id + " sees no terrain for a plume");
+      p.preset = camera_config.presets[preset].id;
       const auto en = where.site.terrain.frame.forward(where.preset_maps[preset].lat_deg[*pixel],
                                                        where.preset_maps[preset].lon_deg[*pixel]);
       sim::PlumeSpec plume;
