@@ -33,10 +33,10 @@ struct Method1Params {
   // Step 5: at least this many of the 10 lines cross the region once.
   double convex_lines_min = 7;
   // Decision: weights motion 1, energy 2, chroma 1, flicker 1, convexity 1 (A.1 [SUG]); an alarm
-  // needs the vote on `confirm_frames` consecutive frames: 6, chosen by the sweep of the standard
+  // needs the vote on `confirm_frames` consecutive frames: 3, chosen by the sweep of the standard
   // variant on the suite (docs/EVALUATION.md; A.1 suggests ~5 at 1 fps).
   double vote_min = 4;
-  double confirm_frames = 6;
+  double confirm_frames = 3;
 
   ParamTable table() {
     ParamTable t;

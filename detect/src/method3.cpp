@@ -22,9 +22,9 @@ struct Method3Params {
   double merge_gap_px = 3;
   // Colour: the fallback smoke model of A.3 [SUG] — greyish and mid-bright: HSI saturation below
   // 0.25, |R - G| and |G - B| below 25, intensity in (80, 230); at least this fraction of the
-  // region's pixels must match: 0.3, chosen by the sweep (docs/EVALUATION.md; 0.2 scored the
-  // same), since haze and translucency leave many plume pixels tinted by what lies behind.
-  double colour_fraction_min = 0.3;
+  // region's pixels must match: 0.2, chosen by the sweep (docs/EVALUATION.md), since haze and
+  // translucency leave many plume pixels tinted by what lies behind.
+  double colour_fraction_min = 0.2;
   double saturation_max = 0.25, channel_spread_max = 25, intensity_min = 80, intensity_max = 230;
   // Texture: e_n / e_b below this (A.1 energy decrease); flat backgrounds (sky, distant haze,
   // below 16 grey^2 per 2x2 block as in Method 1) are undecided and pass, as the texture clue
@@ -53,8 +53,8 @@ struct Method3Params {
   // sky ends after this many pixels down a column that are neither.
   double sky_blue_margin = 8, cloud_brightness_min = 170, cloud_spread_max = 30;
   double sky_end_px = 3, segmentation_period_s = 60;
-  // Consecutive passing frames that raise the alarm: 5, chosen by the sweep (docs/EVALUATION.md).
-  double confirm_frames = 5;
+  // Consecutive passing frames that raise the alarm: 2, chosen by the sweep (docs/EVALUATION.md).
+  double confirm_frames = 2;
 
   ParamTable table() {
     ParamTable t;

@@ -128,8 +128,7 @@ std::vector<Planned> plan_sequences(const SuiteSite& where, const std::string& p
       for (double widen = 1.0; !pixel && widen < 64.0; widen *= 2.0)
         for (std::size_t k = 0; k < presets && !pixel; ++k) {
           const std::size_t candidate = (std::size_t(s) + k) % presets;
-          pixel = pick_source(where.preset_maps[candidate], band[0] / widen, band[1] * widen,
-                              seed);
+          pixel = pick_source(where.preset_maps[candidate], band[0] / widen, band[1] * widen, seed);
           if (pixel) preset = candidate;
         }
       if (!pixel) throw ConfigError("camera " + camera_config.id + " sees no terrain for a plume");

@@ -129,6 +129,25 @@ SyntheticTerrain generate_synthetic_terrain(const SyntheticTerrainSpec& spec) {
       t.heights_m[i] = float(h);
     }
   }
+  // The mast stands on the summit: the highest post within 600 m of the hill's centre. Where a
+  // noise crest rises next to the hill's centre, a mast at the centre would look into the crest
+  // (seed 2 did: every preset saw only the first 300 m and beyond 12 km).
+  const double search_m = 600.0;
+  double best_h = -1e300;
+  double best_east = L.mast_hill_east_m, best_north = L.mast_hill_north_m;
+  for (int row = 0; row < spec.rows; ++row)
+    for (int col = 0; col < spec.cols; ++col) {
+      const double north = half_h - row * spec.spacing_m, east = col * spec.spacing_m - half_w;
+      if (std::hypot(east - L.mast_hill_east_m, north - L.mast_hill_north_m) > search_m) continue;
+      const double h = t.heights_m[std::size_t(row) * spec.cols + col];
+      if (h > best_h) {
+        best_h = h;
+        best_east = east;
+        best_north = north;
+      }
+    }
+  t.layout.mast_hill_east_m = best_east;
+  t.layout.mast_hill_north_m = best_north;
   add_land_cover(t, seed);
   return t;
 }
