@@ -37,7 +37,7 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
     std::uint8_t* __restrict fg = foreground.ptr(v);
     int u = 0;
 #if CV_SIMD128
-    // Four pixels at a time with OpenCV's universal intrinsics (SSE2 here, NEON on the mast):
+    // Sixteen pixels at a time with OpenCV's universal intrinsics (SSE2 here, NEON on the mast):
     // the same arithmetic as the scalar tail below.
     const cv::v_float32x4 v_gain = cv::v_setall_f32(gain), v_a = cv::v_setall_f32(a);
     const cv::v_float32x4 v_c = cv::v_setall_f32((1 - a) * c);
@@ -46,25 +46,40 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
     const cv::v_float32x4 v_zero = cv::v_setzero_f32();
     const cv::v_float32x4 v_min = cv::v_setall_f32(t_min), v_max = cv::v_setall_f32(t_max);
     const cv::v_float32x4 v_two_frame = three ? v_zero : (v_zero == v_zero);  // all ones
-    const auto load = [](const std::uint8_t* p) {
-      return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(p)));
-    };
-    for (; u + 4 <= luma.cols; u += 4) {
-      const cv::v_float32x4 i = load(in + u), p1 = load(prev + u), p2 = load(prev2 + u);
-      const cv::v_float32x4 b = cv::v_load(bg + u) * v_gain, thr = cv::v_load(th + u);
-      const cv::v_float32x4 t = thr * cv::v_load(scale + u);
-      const cv::v_float32x4 moving =
-          (cv::v_absdiff(i, p1) > t) & ((cv::v_absdiff(i, p2) > t) | v_two_frame);
-      const cv::v_float32x4 diff = cv::v_absdiff(i, b);
-      const cv::v_float32x4 is_fg = diff > t;
-      const cv::v_float32x4 rate =
-          cv::v_select(moving, v_zero, cv::v_select(is_fg, v_rate_fg, v_rate_bg));
-      cv::v_store(bg + u, cv::v_muladd(rate, i - b, b));
-      const cv::v_float32x4 t_new = cv::v_min(cv::v_max(v_a * thr + v_c * diff, v_min), v_max);
-      cv::v_store(th + u, cv::v_select(moving | is_fg, thr, t_new));
-      const int bits = cv::v_signmask(is_fg);
+    // 16 bytes per load (unaligned loads are defined; OpenCV's 4-byte v_load_expand_q reads
+    // through a misaligned int pointer, which UBSan rightly flags), widened to 4 x 4 floats.
+    const auto widen = [](const std::uint8_t* p, cv::v_float32x4 out[4]) {
+      cv::v_uint16x8 lo, hi;
+      cv::v_expand(cv::v_load(p), lo, hi);
+      cv::v_uint32x4 q[4];
+      cv::v_expand(lo, q[0], q[1]);
+      cv::v_expand(hi, q[2], q[3]);
       for (int k = 0; k < 4; ++k)
-        fg[u + k] = (bits >> k) & 1 ? 255 : 0;
+        out[k] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[k]));
+    };
+    for (; u + 16 <= luma.cols; u += 16) {
+      cv::v_float32x4 i4[4], p1_4[4], p2_4[4];
+      widen(in + u, i4);
+      widen(prev + u, p1_4);
+      widen(prev2 + u, p2_4);
+      for (int k = 0; k < 4; ++k) {
+        const int x = u + 4 * k;
+        const cv::v_float32x4 i = i4[k], p1 = p1_4[k], p2 = p2_4[k];
+        const cv::v_float32x4 b = cv::v_load(bg + x) * v_gain, thr = cv::v_load(th + x);
+        const cv::v_float32x4 t = thr * cv::v_load(scale + x);
+        const cv::v_float32x4 moving =
+            (cv::v_absdiff(i, p1) > t) & ((cv::v_absdiff(i, p2) > t) | v_two_frame);
+        const cv::v_float32x4 diff = cv::v_absdiff(i, b);
+        const cv::v_float32x4 is_fg = diff > t;
+        const cv::v_float32x4 rate =
+            cv::v_select(moving, v_zero, cv::v_select(is_fg, v_rate_fg, v_rate_bg));
+        cv::v_store(bg + x, cv::v_muladd(rate, i - b, b));
+        const cv::v_float32x4 t_new = cv::v_min(cv::v_max(v_a * thr + v_c * diff, v_min), v_max);
+        cv::v_store(th + x, cv::v_select(moving | is_fg, thr, t_new));
+        const int bits = cv::v_signmask(is_fg);
+        for (int j = 0; j < 4; ++j)
+          fg[x + j] = (bits >> j) & 1 ? 255 : 0;
+      }
     }
 #endif
     for (; u < luma.cols; ++u) {

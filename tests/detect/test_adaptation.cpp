@@ -73,7 +73,7 @@ TEST_CASE("an exposure step over the whole frame is not motion; the same step in
 
 TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "[detect]") {
   // A reference written from ALGORITHMS.md A.1 (with the exposure gain), on an odd width so that
-  // both the four-pixel path and the scalar tail run.
+  // both the sixteen-pixel path and the scalar tail run.
   const cv::Size size(103, 7);
   const CollinsParams p;
   CollinsBackground background(p);
