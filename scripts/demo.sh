@@ -31,4 +31,4 @@ echo "a small simulated suite (the full one: vigil sim suite --out DIR) and the 
 rm -rf "$out/suite" "$out/report"
 "$vigil" sim suite --out "$out/suite" --sequences 6 --smoke-sequences 4 --frames 60 --terrain-size 1000
 "$vigil" eval --dataset "$out/suite" --method all --variant both --out "$out/report"
-sed -n '/Table 2/,/^$/p' "$out/report/tables.md"
+awk '/^## Table 2/ { on = 1 } /^## Time/ { on = 0 } on' "$out/report/tables.md"
