@@ -6,6 +6,13 @@
 
 namespace vigil::detect {
 
+void add_parameters(ParamTable& table, CollinsParams& params) {
+  table.add("alpha", &params.alpha);
+  table.add("c", &params.c);
+  table.add("t0", &params.t0_grey);
+  table.add("t_min", &params.t_min_grey);
+}
+
 void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale,
                               cv::Mat1b& foreground) {
   foreground.create(luma.size());

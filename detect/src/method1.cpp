@@ -40,10 +40,7 @@ struct Method1Params {
 
   ParamTable table() {
     ParamTable t;
-    t.add("alpha", &background.alpha);
-    t.add("c", &background.c);
-    t.add("t0", &background.t0_grey);
-    t.add("t_min", &background.t_min_grey);
+    add_parameters(t, background);
     t.add("min_pixels", &min_pixels);
     t.add("energy_ratio_low", &energy_ratio_low);
     t.add("energy_ratio_high", &energy_ratio_high);
@@ -158,14 +155,11 @@ class Method1 final : public MethodBase {
 }  // namespace
 
 std::unique_ptr<Detector> make_method1(const DetectorConfig& config, const SceneMaps& maps) {
-  Method1Params p;
-  p.table().apply(config.overrides);
-  return std::make_unique<Method1>(config, maps, p);
+  return make_method<Method1, Method1Params>(config, maps);
 }
 
 std::vector<std::pair<std::string, double>> method1_parameters() {
-  Method1Params p;
-  return p.table().values();
+  return parameters_of<Method1Params>();
 }
 
 }  // namespace vigil::detect

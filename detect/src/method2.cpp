@@ -132,14 +132,11 @@ class Method2 final : public MethodBase {
 }  // namespace
 
 std::unique_ptr<Detector> make_method2(const DetectorConfig& config, const SceneMaps& maps) {
-  Method2Params p;
-  p.table().apply(config.overrides);
-  return std::make_unique<Method2>(config, maps, p);
+  return make_method<Method2, Method2Params>(config, maps);
 }
 
 std::vector<std::pair<std::string, double>> method2_parameters() {
-  Method2Params p;
-  return p.table().values();
+  return parameters_of<Method2Params>();
 }
 
 }  // namespace vigil::detect

@@ -58,10 +58,7 @@ struct Method3Params {
 
   ParamTable table() {
     ParamTable t;
-    t.add("alpha", &background.alpha);
-    t.add("c", &background.c);
-    t.add("t0", &background.t0_grey);
-    t.add("t_min", &background.t_min_grey);
+    add_parameters(t, background);
     t.add("min_pixels", &min_pixels);
     t.add("colour_fraction_min", &colour_fraction_min);
     t.add("saturation_max", &saturation_max);
@@ -221,14 +218,11 @@ class Method3 final : public MethodBase {
 }  // namespace
 
 std::unique_ptr<Detector> make_method3(const DetectorConfig& config, const SceneMaps& maps) {
-  Method3Params p;
-  p.table().apply(config.overrides);
-  return std::make_unique<Method3>(config, maps, p);
+  return make_method<Method3, Method3Params>(config, maps);
 }
 
 std::vector<std::pair<std::string, double>> method3_parameters() {
-  Method3Params p;
-  return p.table().values();
+  return parameters_of<Method3Params>();
 }
 
 }  // namespace vigil::detect

@@ -2,7 +2,9 @@
 // What the three methods share: frame checks, the adaptive variant's parameter maps and input
 // blur, tracking, the §5 region rules and the confirmation over frames.
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vigil/detect/adaptation.hpp"
@@ -25,6 +27,21 @@ struct Verdict {
   bool pass = false;
   double score = 0;
 };
+
+// A method's detector from its parameter struct (defaults, then the config's overrides by name),
+// and the struct's parameters by name: what every method's factory does.
+template <typename Method, typename Params>
+std::unique_ptr<Detector> make_method(const DetectorConfig& config, const SceneMaps& maps) {
+  Params p;
+  p.table().apply(config.overrides);
+  return std::make_unique<Method>(config, maps, p);
+}
+
+template <typename Params>
+std::vector<std::pair<std::string, double>> parameters_of() {
+  Params p;
+  return p.table().values();
+}
 
 class MethodBase : public Detector {
  public:

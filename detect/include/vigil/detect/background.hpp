@@ -11,6 +11,8 @@
 
 #include <vector>
 
+#include "vigil/detect/params.hpp"
+
 namespace vigil::detect {
 
 struct CollinsParams {
@@ -30,6 +32,9 @@ struct CollinsParams {
   // at once, is not read as motion everywhere; smoke changes a small part and barely moves it.
   bool gain_compensation = true;
 };
+
+// Registers the background's tunable numbers (alpha, c, t0, t_min) under those names.
+void add_parameters(ParamTable& table, CollinsParams& params);
 
 class CollinsBackground {
  public:
