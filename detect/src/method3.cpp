@@ -156,11 +156,11 @@ class Method3 final : public MethodBase {
     const auto& old = h[h.size() - steps];
     const auto& now = h.back();
     const Observation* span = track.before(now.t_s, p_.growth_span_s);
-    const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y < span->top_y);
+    const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
     return grew && growing >= p_.dynamics_growing_min - 1 &&
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
-           now.top_y <= old.top_y + p_.top_sink_px &&
-           now.bottom_y <= span->bottom_y + p_.bottom_sink_px &&
+           now.top_y() <= old.top_y() + p_.top_sink_px &&
+           now.bottom_y() <= span->bottom_y() + p_.bottom_sink_px &&
            (now.bbox & span->bbox).area() >= p_.stay_fraction_min * span->bbox.area();
   }
 

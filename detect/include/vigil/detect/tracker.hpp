@@ -15,9 +15,9 @@ struct Observation {
   int pixel_count = 0;
   double area_m2 = 0;  // min-coverage area (§5); 0 without maps
   double centroid_y = 0;
-  int top_y = 0;
-  int bottom_y = 0;  // the region's lowest row
   cv::Rect bbox;
+  int top_y() const { return bbox.y; }
+  int bottom_y() const { return bbox.y + bbox.height - 1; }  // the region's lowest row
 };
 
 struct Track {
@@ -43,7 +43,6 @@ class Tracker {
   // largest boxes first; the others start new tracks. Tracks without a box for more than
   // max_misses frames are forgotten. The pointers stay valid until the next call.
   std::vector<Track*> associate(const std::vector<cv::Rect>& boxes);
-  std::size_t size() const { return tracks_.size(); }
 
  private:
   int margin_px_, max_misses_;
