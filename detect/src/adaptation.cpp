@@ -27,6 +27,30 @@ void check_size(const cv::Mat& m, cv::Size frame_size, const char* name) {
                                 std::to_string(frame_size.height));
 }
 
+// How far below a region's foot its source may lie unseen, px: the segmentation of a faint
+// plume seldom reaches the ground it rises from (our choice; Method 3's silhouette gap is 3).
+constexpr int kFootGapPx = 2;
+
+// The highest FRI on the ground at the region's foot: each column's lowest region pixel and the
+// kFootGapPx pixels below it. Our choice: a plume stands in front of the terrain its upper pixels
+// show (a shore fire's smoke drifts over the lake behind it, a ridge fire's over the next
+// valley), so the risk of the ground that burns is read where the smoke rises.
+double foot_fri(const SceneMaps& maps, const Region& region) {
+  if (maps.fri.empty()) return 0.0;
+  double highest = 0;
+  for (int x = 0; x < region.mask.cols; ++x) {
+    int y = region.mask.rows - 1;
+    while (y >= 0 && !region.mask(y, x))
+      --y;
+    if (y < 0) continue;
+    const int u = region.bbox.x + x;
+    const int foot_v = region.bbox.y + y;
+    for (int v = foot_v; v <= std::min(foot_v + kFootGapPx, maps.fri.rows - 1); ++v)
+      if (has_ground(maps.pixel_class(v, u))) highest = std::max(highest, double(maps.fri(v, u)));
+  }
+  return highest;
+}
+
 }  // namespace
 
 void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
@@ -163,11 +187,19 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   region.distance_median_m = *mid;
   region.distance_min_m = *std::min_element(distances.begin(), distances.end());
   region.mean_fri = fri_n ? sum_fri / fri_n : 0.0;
+  region.foot_fri = foot_fri(maps, region);
   if (!maps.lat_deg.empty() && !maps.lon_deg.empty()) {
     region.lat_deg = maps.lat_deg(lowest_v, lowest_u);
     region.lon_deg = maps.lon_deg(lowest_v, lowest_u);
   }
   return true;
+}
+
+AreaPair comparable_areas(int pixels_now, double min_coverage_now_m2, int pixels_before,
+                          double min_coverage_before_m2) {
+  const double coverage_m2 = std::min(min_coverage_now_m2, min_coverage_before_m2);
+  if (!std::isfinite(coverage_m2)) return {};
+  return {pixels_now * coverage_m2, pixels_before * coverage_m2};
 }
 
 bool passes_min_area(const Region& region) {
@@ -183,7 +215,7 @@ bool passes_growth(double area_now_m2, double area_before_m2, double dt_s) {
 }
 
 bool passes_fri(const Region& region, const AdaptationParams& params) {
-  return region.mean_fri >= params.fri_min;
+  return region.foot_fri >= params.fri_min;
 }
 
 }  // namespace vigil::detect

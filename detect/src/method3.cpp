@@ -85,8 +85,6 @@ class Method3 final : public MethodBase {
           const std::uint8_t c = maps.pixel_class(v, u);
           context_(v, u) = c == 0 ? kLand : c == 3 ? kWater : kSky;
         }
-      water_ = context_ == kWater;
-      if (cv::countNonZero(water_) == 0) water_.release();
     }
   }
 
@@ -123,8 +121,6 @@ class Method3 final : public MethodBase {
       segmented_t_s_ = in.t_s;
     }
     background_.apply(in.luma, threshold_scale(), foreground_);
-    // Water is a false-alarm source (glitter), masked before labelling.
-    if (!water_.empty()) foreground_.setTo(0, water_);
     return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
                          components_scratch_);
   }
@@ -197,8 +193,10 @@ class Method3 final : public MethodBase {
     const bool flat = e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask);
     const bool texture = flat || e_n / e_b < p_.energy_ratio_max;
     const bool dynamic = dynamics(track);
-    const bool context_ok =
-        where == kLand || (where == kSky && touches_land_below(c));  // water: rejected
+    // A.3 rejects water regions (glitter). Our choice: like sky regions they pass when they
+    // stand on land, since a shore fire's plume is seen against the lake behind it, while
+    // glitter lies on the water, away from the land below it.
+    const bool context_ok = where == kLand || touches_land_below(c);
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;
@@ -211,7 +209,7 @@ class Method3 final : public MethodBase {
   Method3Params p_;
   CollinsBackground background_;
   ComponentScratch components_scratch_;
-  cv::Mat1b context_, water_, foreground_;
+  cv::Mat1b context_, foreground_;
   double segmented_t_s_ = -1e300;
 };
 

@@ -98,6 +98,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.score = verdict.score;
     bool rules = true;
     // §5 rules. A region with no ground pixel (all sky) has no area and no risk: it fails them.
+    const double min_coverage_m2 =
+        measured && r.pixel_count > 0 ? r.area_min_m2 / r.pixel_count : INFINITY;
     if (on.min_area) {
       const bool ok = measured && passes_min_area(r);
       r.stages_passed |= ok ? stage::min_area : 0;
@@ -105,8 +107,11 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     }
     if (on.growth) {
       const Observation* before = track.before(t_s, params.growth_window_s);
+      const AreaPair areas = before ? comparable_areas(r.pixel_count, min_coverage_m2,
+                                                       before->pixel_count, before->min_coverage_m2)
+                                    : AreaPair{};
       const bool ok =
-          measured && (!before || passes_growth(r.area_min_m2, before->area_m2, t_s - before->t_s));
+          measured && (!before || passes_growth(areas.now_m2, areas.before_m2, t_s - before->t_s));
       r.stages_passed |= ok ? stage::growth : 0;
       rules &= ok;
     }
@@ -118,8 +123,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     double centroid_y = 0;
     for (int y = 0; y < r.mask.rows; ++y)
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
-    track.record(
-        {t_s, r.pixel_count, r.area_min_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
+    track.record({t_s, r.pixel_count, r.area_min_m2, min_coverage_m2,
+                  centroid_y / std::max(r.pixel_count, 1), r.bbox});
     const bool passed = verdict.pass && rules;
     track.passes = passed ? track.passes + 1 : 0;
     track.fails = passed ? 0 : track.fails + 1;

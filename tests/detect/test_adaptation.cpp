@@ -12,12 +12,16 @@ using vigil::test::flat_maps;
 
 namespace {
 
-Region square_region(int side_px) {
+Region rect_region(int width_px, int height_px, int y = 10) {
   Region r;
-  r.bbox = {10, 10, side_px, side_px};
-  r.mask = cv::Mat1b(side_px, side_px, 255);
-  r.pixel_count = side_px * side_px;
+  r.bbox = {10, y, width_px, height_px};
+  r.mask = cv::Mat1b(height_px, width_px, 255);
+  r.pixel_count = width_px * height_px;
   return r;
+}
+
+Region square_region(int side_px) {
+  return rect_region(side_px, side_px);
 }
 
 // Frames of a static scene, then the same with a weak brightening of `step` grey levels.
@@ -232,6 +236,58 @@ TEST_CASE("candidates: components merge across small gaps, specks are dropped", 
   CHECK(cv::countNonZero(c[0].mask) == 32);
 }
 
+TEST_CASE("the growth rule compares areas at one coverage", "[detect]") {
+  // Smoke 1 km away (0.5 m^2 per pixel at its base) in front of land 6 km away (16 m^2 per
+  // pixel): when a frame's segmentation misses the base, the same 48 pixels must not read as
+  // 32x the area, a burst of 744 m^2 in one second.
+  const cv::Size size(64, 64);
+  auto maps = flat_maps(size, 16.0);
+  maps.coverage_m2(cv::Rect(0, 20, 64, 44)).setTo(0.5f);  // near ground from row 20 down
+  Region with_base = rect_region(4, 12, 10);              // rows 10..21: reaches the near ground
+  Region without_base = rect_region(4, 12, 4);            // rows 4..15: the far land only
+  REQUIRE(measure_region(maps, with_base));
+  REQUIRE(measure_region(maps, without_base));
+  CHECK(with_base.area_min_m2 == Approx(48 * 0.5));
+  CHECK(without_base.area_min_m2 == Approx(48 * 16.0));
+  CHECK_FALSE(passes_growth(without_base.area_min_m2, with_base.area_min_m2, 1.0));
+  const AreaPair areas = comparable_areas(48, 16.0, 48, 0.5);
+  CHECK(areas.now_m2 == Approx(24));
+  CHECK(areas.before_m2 == Approx(24));
+  CHECK(passes_growth(areas.now_m2, areas.before_m2, 1.0));
+  // Real growth is still measured: 1000 px more at 0.5 m^2 in one second is 500 m^2/s.
+  const AreaPair burst = comparable_areas(1048, 16.0, 48, 0.5);
+  CHECK(burst.now_m2 - burst.before_m2 == Approx(500));
+  CHECK_FALSE(passes_growth(burst.now_m2, burst.before_m2, 1.0));
+  // Without maps on either side there is no area.
+  CHECK(comparable_areas(48, INFINITY, 48, INFINITY).now_m2 == 0);
+}
+
+TEST_CASE("the FRI rule reads the risk where the smoke rises", "[detect]") {
+  // A shore fire: land with risk 0.6 in rows 30 and below, the lake (risk 0) behind, above.
+  const cv::Size size(64, 64);
+  auto maps = flat_maps(size, 2.0, 0.6);
+  maps.pixel_class(cv::Rect(0, 0, 64, 30)).setTo(3);
+  maps.fri(cv::Rect(0, 0, 64, 30)).setTo(0.0f);
+  const AdaptationParams params;
+  Region plume = rect_region(4, 20, 9);  // rows 9..28: seen against the lake, foot 1 px above land
+  REQUIRE(measure_region(maps, plume));
+  CHECK(plume.mean_fri == 0);  // the paper's mean: all lake
+  CHECK(plume.foot_fri == Approx(0.6));
+  CHECK(passes_fri(plume, params));
+  // Smoke-like motion on the lake whose foot is on the lake too (glitter) fails.
+  Region on_lake = rect_region(4, 10, 5);  // rows 5..14: the shore is 15 rows below
+  REQUIRE(measure_region(maps, on_lake));
+  CHECK(on_lake.foot_fri == 0);
+  CHECK_FALSE(passes_fri(on_lake, params));
+  // Only the columns' lowest pixels count: land under a region's upper part does not.
+  auto tilted = flat_maps(size, 2.0, 0.0);
+  tilted.fri(cv::Rect(0, 0, 64, 20)).setTo(0.6f);  // risky ground far behind, rows 0..19
+  Region over_tilt = rect_region(4, 20, 10);       // rows 10..29: the foot on risk-free ground
+  REQUIRE(measure_region(tilted, over_tilt));
+  CHECK(over_tilt.mean_fri > params.fri_min);
+  CHECK_FALSE(passes_fri(over_tilt, params));
+}
+
 TEST_CASE("the §5 region rules: 30 m^2, mu +- 6 sigma growth, FRI", "[detect]") {
   const cv::Size size(64, 64);
   const auto maps = flat_maps(size, 2.0);  // 2 m^2 per pixel
@@ -243,10 +299,11 @@ TEST_CASE("the §5 region rules: 30 m^2, mu +- 6 sigma growth, FRI", "[detect]")
   CHECK_FALSE(passes_min_area(small));
   CHECK(large.area_sum_m2 == Approx(50));
   CHECK(passes_min_area(large));
-  // A 20 m^2 region fails and a 40 m^2 one passes at the same pixel size.
-  Region twenty = small, forty = small;
-  twenty.area_min_m2 = 20;
-  forty.area_min_m2 = 40;
+  // A 20 m^2 region (10 px) fails and a 40 m^2 one (20 px) passes at the same pixel size.
+  Region twenty = rect_region(5, 2), forty = rect_region(5, 4);
+  REQUIRE(measure_region(maps, twenty));
+  REQUIRE(measure_region(maps, forty));
+  CHECK(twenty.area_min_m2 == Approx(20));
   CHECK_FALSE(passes_min_area(twenty));
   CHECK(passes_min_area(forty));
 
@@ -262,6 +319,7 @@ TEST_CASE("the §5 region rules: 30 m^2, mu +- 6 sigma growth, FRI", "[detect]")
   Region over_water = square_region(5);
   REQUIRE(measure_region(water, over_water));
   CHECK(over_water.mean_fri == 0);
+  CHECK(over_water.foot_fri == 0);
   CHECK_FALSE(passes_fri(over_water, params));
   // The ground point is the region's lowest pixel; all-sky regions have none.
   CHECK(large.lat_deg.value() == 45.0);

@@ -100,6 +100,12 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   water.pixel_class.setTo(3);
   auto on_water = make(Method::m3, Variant::adaptive, water);
   CHECK(run(*on_water, 40, 0.65).alarm_frames == 0);
+  // A shore fire: the plume rises from land on row 160 and is seen against the lake behind it.
+  auto shore = flat_maps(kSize, 2.0);
+  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
+  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  auto on_shore = make(Method::m3, Variant::adaptive, shore);
+  CHECK(run(*on_shore, 40, 0.65).alarm_on_plume);
 }
 
 TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow does, is no alarm",

@@ -35,12 +35,25 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
 // pass of a row prefix sum, so the cost does not depend on the lengths.
 void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv::Mat1b& out);
 
-// Fills the map-derived fields of a region (areas, distances, ground point, mean FRI) from the
-// pixels of its mask; fields stay 0 / empty without maps. Returns false when the region has no
-// pixel with a ground point (all sky): its area and risk are unknown.
+// Fills the map-derived fields of a region (areas, distances, ground point, mean and foot FRI)
+// from the pixels of its mask; fields stay 0 / empty without maps. Returns false when the region
+// has no pixel with a ground point (all sky): its area and risk are unknown.
 bool measure_region(const SceneMaps& maps, Region& region);
 
-// §5 rules on a measured region. The growth rule needs the area a while ago (none: passes).
+// The areas the growth rule compares: both observations' pixel counts times the smaller of their
+// smallest pixel coverages. Our choice, the paper's conservative min-coverage formula applied to
+// the pair: smoke stays at its source's distance, but a frame whose segmentation misses the
+// plume's base sees only the farther terrain behind the plume, whose coverage (up to 20x larger
+// at 1 km against land 6 km away) would read as a burst of growth.
+struct AreaPair {
+  double now_m2 = 0, before_m2 = 0;
+};
+AreaPair comparable_areas(int pixels_now, double min_coverage_now_m2, int pixels_before,
+                          double min_coverage_before_m2);
+
+// §5 rules. The growth rule needs the area a while ago (none: passes). The FRI rule judges the
+// region's foot_fri (our choice, see docs/DETECTORS.md): the paper's mean over the whole region
+// rejects a shore fire whose plume is seen against the lake behind it.
 bool passes_min_area(const Region& region);
 bool passes_growth(double area_now_m2, double area_before_m2, double dt_s);
 bool passes_fri(const Region& region, const AdaptationParams& params);

@@ -31,8 +31,12 @@ struct Region {
   double area_sum_m2 = 0;  // sum of the pixels' coverages
   double distance_min_m = 0, distance_median_m = 0;
   std::optional<double> lat_deg,
-      lon_deg;  // where the smoke rises: the region's lowest terrain pixel
-  double mean_fri = 0;
+      lon_deg;          // where the smoke rises: the region's lowest terrain pixel
+  double mean_fri = 0;  // mean FRI of the region's ground pixels (the paper's §5 measure)
+  // The highest FRI on the ground at the region's foot (its columns' lowest pixels and the two
+  // below), where the smoke rises: the pixels above show the terrain behind the plume, not the
+  // ground that burns. The FRI rule judges this (adaptation.hpp).
+  double foot_fri = 0;
   double score = 0;
   std::uint32_t stages_passed = 0;  // bit per stage of the method
   bool alarm = false;

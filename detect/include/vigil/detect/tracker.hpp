@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <deque>
 #include <memory>
 #include <vector>
@@ -13,7 +14,8 @@ namespace vigil::detect {
 struct Observation {
   double t_s = 0;
   int pixel_count = 0;
-  double area_m2 = 0;  // min-coverage area (§5); 0 without maps
+  double area_m2 = 0;                 // min-coverage area (§5); 0 without maps
+  double min_coverage_m2 = INFINITY;  // the region's smallest pixel coverage; inf without maps
   double centroid_y = 0;
   cv::Rect bbox;
   int top_y() const { return bbox.y; }
