@@ -123,8 +123,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     double centroid_y = 0;
     for (int y = 0; y < r.mask.rows; ++y)
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
-    track.record({t_s, r.pixel_count, r.area_min_m2, min_coverage_m2,
-                  centroid_y / std::max(r.pixel_count, 1), r.bbox});
+    track.record(
+        {t_s, r.pixel_count, min_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
     const bool passed = verdict.pass && rules;
     track.passes = passed ? track.passes + 1 : 0;
     track.fails = passed ? 0 : track.fails + 1;

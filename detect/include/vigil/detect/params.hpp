@@ -16,7 +16,7 @@ struct AdaptationSwitches {
   bool blur = true;              // horizontal motion blur whose length falls with distance
   bool min_area = true;          // minimum region of 30 m^2
   bool growth = true;            // growth rate within mu +- 6 sigma
-  bool fri = true;               // final verification by the region's mean fire risk index
+  bool fri = true;               // final verification by the fire risk index at the region's foot
   static AdaptationSwitches none() { return {false, false, false, false, false}; }
   bool any() const { return motion_threshold || blur || min_area || growth || fri; }
 };
@@ -42,7 +42,7 @@ struct AdaptationParams {
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
-  // A region is kept when its mean FRI is at least this; fri_class() fifths, so 0.2 is the start
+  // A region is kept when its foot FRI is at least this; fri_class() fifths, so 0.2 is the start
   // of "low": only (nearly) risk-free ground such as water and bare rock is rejected (our choice:
   // the paper gives no value; "moderate" would silence whole wet days).
   double fri_min = 0.2;

@@ -14,7 +14,6 @@ namespace vigil::detect {
 struct Observation {
   double t_s = 0;
   int pixel_count = 0;
-  double area_m2 = 0;                 // min-coverage area (§5); 0 without maps
   double min_coverage_m2 = INFINITY;  // the region's smallest pixel coverage; inf without maps
   double centroid_y = 0;
   cv::Rect bbox;
