@@ -48,6 +48,9 @@ struct Method3Params {
   double min_height_px = 3;
   // Sky candidates must touch land within this many pixels below them (smoke rises from terrain).
   double silhouette_gap_px = 3;
+  // Water candidates must stand on land: a column's lowest pixel on land itself (our choice; a
+  // gap of 3 px, as for the sky, let glitter along the shore through on seed 2, clear19).
+  double water_foot_gap_px = 0;
   // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
   // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
   // sky ends after this many pixels down a column that are neither.
@@ -170,13 +173,13 @@ class Method3 final : public MethodBase {
     return counts[kSky] > counts[kLand] ? kSky : kLand;
   }
 
-  bool touches_land_below(const Candidate& c) const {
-    const int gap = int(p_.silhouette_gap_px);
+  // Whether some column's lowest region pixel is land or has land within gap_px below it.
+  bool touches_land_below(const Candidate& c, int gap_px) const {
     for (int x = 0; x < c.mask.cols; ++x)
       for (int y = c.mask.rows - 1; y >= 0; --y) {
         if (!c.mask(y, x)) continue;
         const int u = c.bbox.x + x;
-        for (int v = c.bbox.y + y; v <= std::min(c.bbox.y + y + gap, context_.rows - 1); ++v)
+        for (int v = c.bbox.y + y; v <= std::min(c.bbox.y + y + gap_px, context_.rows - 1); ++v)
           if (context_(v, u) == kLand) return true;
         break;
       }
@@ -193,10 +196,11 @@ class Method3 final : public MethodBase {
     const bool flat = e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask);
     const bool texture = flat || e_n / e_b < p_.energy_ratio_max;
     const bool dynamic = dynamics(track);
-    // A.3 rejects water regions (glitter). Our choice: like sky regions they pass when they
-    // stand on land, since a shore fire's plume is seen against the lake behind it, while
-    // glitter lies on the water, away from the land below it.
-    const bool context_ok = where == kLand || touches_land_below(c);
+    // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
+    // a shore fire's plume is seen against the lake behind it, while glitter lies on the water.
+    const bool context_ok = where == kLand ||
+                            (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
+                            (where == kWater && touches_land_below(c, int(p_.water_foot_gap_px)));
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;
