@@ -37,8 +37,10 @@ struct Method3Params {
   // Over the same span the base must not sink either: smoke rises from a fixed source, while a
   // cloud shadow's edge sweeps across the terrain (our choice).
   double bottom_sink_px = 2;
-  // ... nor move away: most of where it was is still covered (a plume grows in place; shadows and
-  // clouds translate).
+  // ... nor move away: the box then and the box now overlap by at least half of the smaller one
+  // (a plume grows in place; shadows and clouds translate). Relative to the smaller box, not to
+  // the earlier one: a faint plume's segmentation is often a fragment of what it was, still in
+  // place (our choice; +0.009 to +0.019 cd, no added false alarm, docs/EVALUATION.md).
   double stay_fraction_min = 0.5;
   // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
   // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
@@ -160,7 +162,8 @@ class Method3 final : public MethodBase {
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
            now.top_y() <= old.top_y() + p_.top_sink_px &&
            now.bottom_y() <= span->bottom_y() + p_.bottom_sink_px &&
-           (now.bbox & span->bbox).area() >= p_.stay_fraction_min * span->bbox.area();
+           (now.bbox & span->bbox).area() >=
+               p_.stay_fraction_min * std::min(now.bbox.area(), span->bbox.area());
   }
 
   // Majority context of the region's pixels.
