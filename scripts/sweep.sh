@@ -31,14 +31,31 @@ PY
 }
 
 # Method 1: the frames that confirm its vote (a first pass showed vote_min = 5 far worse than 4
-# at any confirmation). Method 3: the frames that confirm and the share of pixels of smoke
-# colour. Method 2: the blue rise over its reference.
-for n in 3 6 9; do run m1 "confirm_frames=$n"; done
+# at any confirmation) and the upper bound of its wavelet energy ratio. Method 3: the frames
+# that confirm, the share of pixels of smoke colour and the bound of its texture ratio.
+# Method 2: the blue rise over its reference.
+for n in 3 6 9; do
+  for e in 0.9 1.1 1.4; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
+done
 for n in 2 5 8; do
-  for share in 0.2 0.3; do run m3 "confirm_frames=$n" "colour_fraction_min=$share"; done
+  for share in 0.2 0.3; do
+    for e in 0.9 1.1 1.4; do
+      run m3 "confirm_frames=$n" "colour_fraction_min=$share" "energy_ratio_max=$e"
+    done
+  done
 done
 for b in 4 6 8; do run m2 "blue_rise=$b"; done
 
 column -s, -t "$table"
-echo "best per method (global MCC):"
-sort -t, -k5 -gr "$table" | awk -F, 'NR > 0 && $1 != "method" && !seen[$1]++ { print "  " $1 ": " $2 " (mcc " $5 ")" }'
+echo "best per method (global MCC; settings within 0.005 of the best count as tied, and of those"
+echo "the one with the highest cd wins: seed to seed, MCC moves ten times more than that):"
+python3 - "$table" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for method in dict.fromkeys(r["method"] for r in rows):
+    mine = [r for r in rows if r["method"] == method]
+    best = max(float(r["mcc"]) for r in mine)
+    tied = [r for r in mine if float(r["mcc"]) >= best - 0.005]
+    pick = max(tied, key=lambda r: (float(r["cd"]), float(r["mcc"])))
+    print(f'  {method}: {pick["setting"]} (cd {pick["cd"]}, fa {pick["fa"]}, mcc {pick["mcc"]})')
+PY

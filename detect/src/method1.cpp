@@ -20,8 +20,12 @@ struct Method1Params {
   double min_height_px = 3;
   // Step 2: smoke lowers the region's high-frequency energy against the background's, but does
   // not erase it (an opaque object does): low < e_n / e_b < high. ALGORITHMS.md A.1 [SUG] gives
-  // 0.4-0.9; our lower bound is 0.15 because JPEG and haze already smooth distant texture.
-  double energy_ratio_low = 0.15, energy_ratio_high = 0.9;
+  // 0.4-0.9; our lower bound is 0.15 because JPEG and haze already smooth distant texture. The
+  // upper bound 1.4 was chosen by the sweep (docs/EVALUATION.md): the suite's young plumes are
+  // a few pixels wide, and their own edges and turbulence raise the energy of the region more
+  // than their translucency lowers it, so the clue keeps only rejecting regions whose texture
+  // rises sharply (edges shifted in, objects moving across texture).
+  double energy_ratio_low = 0.15, energy_ratio_high = 1.4;
   // Below this background energy per 2x2 block (grey^2) the region is flat (sky, distant haze):
   // the clue is undecided and counts half. Our choice: on the suite's hazy far terrain (~10 per
   // block) a plume's own structure raises the energy, which says nothing about translucency.

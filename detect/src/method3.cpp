@@ -26,10 +26,11 @@ struct Method3Params {
   // translucency leave many plume pixels tinted by what lies behind.
   double colour_fraction_min = 0.2;
   double saturation_max = 0.25, channel_spread_max = 25, intensity_min = 80, intensity_max = 230;
-  // Texture: e_n / e_b below this (A.1 energy decrease); flat backgrounds (sky, distant haze,
-  // below 16 grey^2 per 2x2 block as in Method 1) are undecided and pass, as the texture clue
-  // carries no information there.
-  double energy_ratio_max = 0.9, energy_floor_per_block = 16.0;
+  // Texture: e_n / e_b below this (A.1 energy decrease: 0.9; 1.4 chosen by the sweep, as for
+  // Method 1's upper bound, docs/EVALUATION.md); flat backgrounds (sky, distant haze, below 16
+  // grey^2 per 2x2 block as in Method 1) are undecided and pass, as the texture clue carries no
+  // information there.
+  double energy_ratio_max = 1.4, energy_floor_per_block = 16.0;
   // Dynamics over the last observations: area not shrinking below 90 % in at least 3 of the last
   // 4 steps, centroid not sinking by more than 2 px, top not sinking by more than 1 px.
   double dynamics_steps = 4, dynamics_growing_min = 3;
