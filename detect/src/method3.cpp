@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 #include "method_base.hpp"
 #include "methods_internal.hpp"
@@ -46,6 +47,11 @@ struct Method3Params {
   // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
   // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
   double growth_span_s = 8;
+  // A region whose box and pixel count have not changed over this many observations is a stuck
+  // background patch (the edge of a lasting change, left by a passing shadow), not smoke, which
+  // never holds still to the pixel (our choice; found on the false alarms of seed 2, clear17,
+  // docs/EVALUATION.md).
+  double frozen_steps = 3;
   // Regions flatter than this are edges shifted by mast shake or glitter lines, not a plume that
   // rises (our choice).
   double min_height_px = 3;
@@ -74,6 +80,7 @@ struct Method3Params {
     t.add("sky_blue_margin", &sky_blue_margin);
     t.add("growth_span_s", &growth_span_s);
     t.add("min_height_px", &min_height_px);
+    t.add("frozen_steps", &frozen_steps);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -148,6 +155,15 @@ class Method3 final : public MethodBase {
     return double(match) / std::max(c.pixel_count, 1);
   }
 
+  bool frozen(const std::deque<Observation>& h) const {
+    const std::size_t steps = std::size_t(std::max(0.0, p_.frozen_steps));
+    if (steps < 2 || h.size() < steps) return false;
+    const Observation& now = h.back();
+    for (std::size_t k = h.size() - steps; k + 1 < h.size(); ++k)
+      if (h[k].pixel_count != now.pixel_count || h[k].bbox != now.bbox) return false;
+    return true;
+  }
+
   bool dynamics(const Track& track) const {
     const auto& h = track.history;  // this frame's observation is recorded after judging
     const std::size_t steps = std::size_t(p_.dynamics_steps);
@@ -159,6 +175,7 @@ class Method3 final : public MethodBase {
     const auto& now = h.back();
     const Observation* span = track.before(now.t_s, p_.growth_span_s);
     const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
+    if (frozen(h)) return false;
     return grew && growing >= p_.dynamics_growing_min - 1 &&
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
            now.top_y() <= old.top_y() + p_.top_sink_px &&

@@ -1,6 +1,8 @@
 // The three methods end to end on frames built in code: what each must find and must not.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "expect_error.hpp"
 #include "scenes.hpp"
 #include "vigil/detect/methods.hpp"
@@ -129,6 +131,33 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
       alarms += r.alarm;
   }
   CHECK(alarms == 0);
+}
+
+TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no alarm",
+          "[detect][m3]") {
+  // The edge of a lasting change (left by a passing shadow): crisp, noise-free, it grows for
+  // 6 s and then stays exactly as it is. Smoke never holds still to the pixel.
+  const auto run_patch = [](double frozen_steps) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::standard;
+    c.overrides["frozen_steps"] = frozen_steps;
+    auto d = make_detector(c, {});
+    const cv::Mat bg = vigil::test::textured_background(kSize);
+    int alarms = 0;
+    for (int k = 0; k < 40; ++k) {
+      cv::Mat frame = bg.clone();
+      const int grown = std::clamp(k - 10, 0, 6);
+      if (k >= 10)
+        frame(cv::Rect(150, kBaseRow - 6 - grown, 14 + grown, 6 + grown))
+            .setTo(cv::Scalar(175, 180, 180));
+      for (const auto& r : d->process(frame, k).regions)
+        alarms += r.alarm;
+    }
+    return alarms;
+  };
+  CHECK(run_patch(3) == 0);
+  CHECK(run_patch(0) > 0);  // the rule off: the same patch passes the dynamics once grown
 }
 
 TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm", "[detect][m2]") {
