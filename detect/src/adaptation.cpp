@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "vigil/detect/image_ops.hpp"
+
 namespace vigil::detect {
 namespace {
 
@@ -38,16 +40,13 @@ constexpr int kFootGapPx = 2;
 double foot_fri(const SceneMaps& maps, const Region& region) {
   if (maps.fri.empty()) return 0.0;
   double highest = 0;
-  for (int x = 0; x < region.mask.cols; ++x) {
-    int y = region.mask.rows - 1;
-    while (y >= 0 && !region.mask(y, x))
-      --y;
-    if (y < 0) continue;
+  any_column_foot(region.mask, [&](int x, int y) {
     const int u = region.bbox.x + x;
     const int foot_v = region.bbox.y + y;
     for (int v = foot_v; v <= std::min(foot_v + kFootGapPx, maps.fri.rows - 1); ++v)
       if (has_ground(maps.pixel_class(v, u))) highest = std::max(highest, double(maps.fri(v, u)));
-  }
+    return false;  // every column
+  });
   return highest;
 }
 

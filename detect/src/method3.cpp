@@ -167,7 +167,7 @@ class Method3 final : public MethodBase {
   bool dynamics(const Track& track) const {
     const auto& h = track.history;  // this frame's observation is recorded after judging
     const std::size_t steps = std::size_t(p_.dynamics_steps);
-    if (h.size() < steps) return false;
+    if (h.size() < steps || frozen(h)) return false;
     int growing = 0;
     for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k)
       growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;
@@ -175,7 +175,6 @@ class Method3 final : public MethodBase {
     const auto& now = h.back();
     const Observation* span = track.before(now.t_s, p_.growth_span_s);
     const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
-    if (frozen(h)) return false;
     return grew && growing >= p_.dynamics_growing_min - 1 &&
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
            now.top_y() <= old.top_y() + p_.top_sink_px &&
@@ -196,15 +195,12 @@ class Method3 final : public MethodBase {
 
   // Whether some column's lowest region pixel is land or has land within gap_px below it.
   bool touches_land_below(const Candidate& c, int gap_px) const {
-    for (int x = 0; x < c.mask.cols; ++x)
-      for (int y = c.mask.rows - 1; y >= 0; --y) {
-        if (!c.mask(y, x)) continue;
-        const int u = c.bbox.x + x;
-        for (int v = c.bbox.y + y; v <= std::min(c.bbox.y + y + gap_px, context_.rows - 1); ++v)
-          if (context_(v, u) == kLand) return true;
-        break;
-      }
-    return false;
+    return any_column_foot(c.mask, [&](int x, int y) {
+      const int u = c.bbox.x + x, foot_v = c.bbox.y + y;
+      for (int v = foot_v; v <= std::min(foot_v + gap_px, context_.rows - 1); ++v)
+        if (context_(v, u) == kLand) return true;
+      return false;
+    });
   }
 
   Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) override {

@@ -24,6 +24,20 @@ double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask)
 // The number of 2x2 blocks wavelet_energy() sums over, for a per-block noise floor.
 int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask);
 
+// Calls at(x, y) with each column x of a 0/255 mask that holds a pixel and the row y of its
+// lowest one: a region's foot, where smoke rises from the ground (the FRI rule, Method 3's
+// silhouette). Stops early when at() returns true; returns whether one did.
+template <typename At>
+bool any_column_foot(const cv::Mat1b& mask, At at) {
+  for (int x = 0; x < mask.cols; ++x)
+    for (int y = mask.rows - 1; y >= 0; --y)
+      if (mask(y, x)) {
+        if (at(x, y)) return true;
+        break;
+      }
+  return false;
+}
+
 // A.1 step 5: of 5 equally spaced horizontal and 5 vertical lines across the mask, how many cross
 // the region in one run (gaps of up to max_gap_px pixels are ignored).
 int convex_lines(const cv::Mat1b& mask, int max_gap_px = 2);
