@@ -125,7 +125,12 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
     track.record(
         {t_s, r.pixel_count, min_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
-    const bool passed = verdict.pass && rules;
+    // The §5 rules verify an alarm before it is raised; once raised, the method's own clues
+    // keep it. Our choice: the rules measure the segmented foreground, which shrinks as the
+    // background learns a lasting plume's body (its base and edges stay), while the smoke
+    // itself does not shrink below 30 m^2 or stop being over burnable ground. Pooled over four
+    // suite seeds: cd +0.004 (m1) and +0.005 (m3) at no added false alarm (docs/EVALUATION.md).
+    const bool passed = verdict.pass && (rules || track.alarmed);
     track.passes = passed ? track.passes + 1 : 0;
     track.fails = passed ? 0 : track.fails + 1;
     if (track.fails >= kReleaseFrames) track.alarmed = false;
@@ -134,9 +139,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       track.alarmed = true;
     }
     // The clues and the §5 rules decide when an alarm is raised; once raised it stays while the
-    // track is seen and has not failed them kReleaseFrames times in a row, in both variants
-    // alike: clues and a region's measured area flicker frame to frame on a plume that is still
-    // there.
+    // track is seen and its clues have not failed kReleaseFrames times in a row, in both
+    // variants alike: clues flicker frame to frame on a plume that is still there.
     r.alarm = track.alarmed;
     out.regions.push_back(std::move(r));
   }

@@ -204,6 +204,36 @@ TEST_CASE("adaptive variants: 30 m^2 and FRI decide what the standard would alar
   }
 }
 
+TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",
+          "[detect][adaptive]") {
+  // Coverage 2 m^2 per pixel below row 125 and 0.001 above: the plume alarms while its top is
+  // below that row, then, once it has risen past it (frame 30 on), its smallest coverage puts
+  // it below 30 m^2 and the region fails the rule; the alarm stands.
+  for (Method m : {Method::m1, Method::m2, Method::m3}) {
+    INFO(to_string(m));
+    auto maps = flat_maps(kSize, 2.0);
+    maps.coverage_m2.rowRange(0, 125).setTo(0.001f);
+    auto d = make(m, Variant::adaptive, maps);
+    const cv::Mat bg = vigil::test::textured_background(kSize);
+    const double opacity = m == Method::m3 ? 0.65 : 0.5;
+    int first_alarm = -1, failing_alarmed = 0;
+    bool alarmed_at_end = false;
+    for (int k = 0; k < 60; ++k) {
+      alarmed_at_end = false;
+      for (const auto& r : d->process(plume_frame(bg, k, opacity), k).regions) {
+        if (!r.alarm || !r.bbox.contains(kSource)) continue;
+        alarmed_at_end = true;
+        if (first_alarm < 0) first_alarm = k;
+        failing_alarmed += !(r.stages_passed & stage::min_area);
+      }
+    }
+    CHECK(first_alarm >= 10);
+    CHECK(first_alarm < 30);
+    CHECK(failing_alarmed >= 20);  // 30 frames above row 125, less the ones without a region
+    CHECK(alarmed_at_end);
+  }
+}
+
 TEST_CASE("alarm regions carry the map-derived measurements", "[detect][adaptive]") {
   auto d = make(Method::m1, Variant::adaptive, flat_maps(kSize, 2.0, 0.6));
   const cv::Mat bg = vigil::test::textured_background(kSize);
