@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "vigil/detect/methods.hpp"
@@ -16,12 +17,43 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A directory as an absolute path without a trailing separator.
+fs::path normal_dir(const std::string& dir) {
+  const fs::path p = fs::absolute(dir).lexically_normal();
+  return p.has_filename() ? p : p.parent_path();
+}
+
+// Sequence ids name the report's folders, so they must be unique. Suites rendered with other
+// seeds reuse the ids (smoke00, ...): when ids repeat, every sequence is qualified by the name
+// of the --dataset directory it came from; what still repeats is an error.
+void make_ids_unique(std::vector<eval::Dataset>& datasets, const std::vector<fs::path>& suite) {
+  // The first pair of sequences with one id, if any.
+  const auto repeat = [&]() -> std::optional<std::pair<std::size_t, std::size_t>> {
+    std::map<std::string, std::size_t> seen;
+    for (std::size_t k = 0; k < datasets.size(); ++k) {
+      const auto [it, fresh] = seen.emplace(datasets[k].sequence_id, k);
+      if (!fresh) return std::pair{it->second, k};
+    }
+    return std::nullopt;
+  };
+  if (!repeat()) return;
+  for (std::size_t k = 0; k < datasets.size(); ++k)
+    datasets[k].sequence_id = suite[k].filename().string() + "/" + datasets[k].sequence_id;
+  if (const auto both = repeat())
+    throw ConfigError(datasets[both->second].manifest_path().string() + ": sequence '" +
+                      datasets[both->second].sequence_id + "' is also " +
+                      datasets[both->first].manifest_path().string() +
+                      "; pooled suites need directories of different names");
+}
+
 // A directory with a manifest is a sequence; otherwise its sub-directories with manifests are.
 std::vector<eval::Dataset> load_datasets(const std::vector<std::string>& dirs) {
   std::vector<eval::Dataset> out;
+  std::vector<fs::path> suite;  // the suite directory of each sequence
   for (const auto& dir : dirs) {
     if (fs::exists(fs::path(dir) / "manifest.json")) {
       out.push_back(eval::load_dataset(dir));
+      suite.push_back(normal_dir(dir).parent_path());
       continue;
     }
     std::vector<fs::path> sequences;
@@ -32,9 +64,12 @@ std::vector<eval::Dataset> load_datasets(const std::vector<std::string>& dirs) {
     if (sequences.empty())
       throw ConfigError(dir + ": neither a sequence (manifest.json) nor a suite of sequences");
     std::sort(sequences.begin(), sequences.end());
-    for (const auto& s : sequences)
+    for (const auto& s : sequences) {
       out.push_back(eval::load_dataset(s));
+      suite.push_back(normal_dir(dir));
+    }
   }
+  make_ids_unique(out, suite);
   return out;
 }
 

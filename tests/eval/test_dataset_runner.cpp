@@ -257,3 +257,28 @@ TEST_CASE("vigil dataset import and vigil eval with the floor", "[eval][cli]") {
                                " --method floor --out " + (dir.path() / "r3").string());
   CHECK(bad.exit_code != 0);
 }
+
+TEST_CASE("vigil eval pools suites whose sequences share ids", "[eval][cli]") {
+  vigil::test::TempDir dir;
+  smoke_sequence(dir.path() / "seed1/s");
+  quiet_sequence(dir.path() / "seed1/q");
+  smoke_sequence(dir.path() / "seed2/s");
+  const std::string vigil = VIGIL_BINARY;
+  const std::string eval = vigil + " eval --method floor --variant standard";
+  const auto pooled = vigil::test::run_command(
+      eval + " --dataset " + (dir.path() / "seed1").string() + " --dataset " +
+      (dir.path() / "seed2/").string() + " --out " + (dir.path() / "r").string());
+  INFO(pooled.output);
+  REQUIRE(pooled.exit_code == 0);
+  // Both smoke sequences are counted (6 + 4 + 6 frames), each in a folder of its own.
+  CHECK_THAT(pooled.output, Catch::Contains("2/2 smoke sequences; 16 frames"));
+  CHECK(fs::exists(dir.path() / "r/floor-standard/seed1/smoke/frames.csv"));
+  CHECK(fs::exists(dir.path() / "r/floor-standard/seed2/smoke/frames.csv"));
+  // The same suite twice cannot be told apart: refused, naming both manifests.
+  const auto twice = vigil::test::run_command(
+      eval + " --dataset " + (dir.path() / "seed1").string() + " --dataset " +
+      (dir.path() / "seed1").string() + " --out " + (dir.path() / "r2").string());
+  CHECK(twice.exit_code != 0);
+  CHECK_THAT(twice.output, Catch::Contains("sequence 'seed1/quiet' is also") &&
+                               Catch::Contains("seed1/q/manifest.json"));
+}
