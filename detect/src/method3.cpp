@@ -221,7 +221,14 @@ class Method3 final : public MethodBase {
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;
-    v.pass = colour && texture && dynamic && context_ok && c.bbox.height >= p_.min_height_px;
+    // The dynamics verify a young plume's behaviour over time before the alarm; once it is
+    // raised, the per-frame clues keep it (our choice, both variants): a plume that has shown
+    // it grows and rises then spreads, its growth slows and the background learns its body, so
+    // its segmented region stops growing in 3 of 4 steps and the alarm would be released while
+    // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
+    // (docs/EVALUATION.md).
+    v.pass = colour && texture && (dynamic || track.alarmed) && context_ok &&
+             c.bbox.height >= p_.min_height_px;
     return v;
   }
 

@@ -160,6 +160,30 @@ TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no al
   CHECK(run_patch(0) > 0);  // the rule off: the same patch passes the dynamics once grown
 }
 
+TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect][m3]") {
+  // Grows from frame 10 to 30 (radius 8 to 18 px, base on row 160), then stays that size,
+  // its opacity wavering as smoke's does, for 40 s: the dynamics raised the alarm, the
+  // per-frame clues keep it.
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  auto d = make(Method::m3, Variant::standard);
+  int first_alarm = -1, late_alarm_frames = 0;
+  for (int k = 0; k < 70; ++k) {
+    const int radius = 8 + std::clamp(k - 10, 0, 20) / 2;
+    const double opacity = 0.65 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
+    cv::Mat frame = bg;
+    if (k >= 10)
+      frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, opacity);
+    bool alarm = false;
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+      alarm |= r.alarm && r.bbox.contains(kSource);
+    if (alarm && first_alarm < 0) first_alarm = k;
+    late_alarm_frames += alarm && k >= 45;
+  }
+  CHECK(first_alarm >= 10);
+  CHECK(first_alarm < 30);
+  CHECK(late_alarm_frames >= 20);  // of the 25 frames from 45 s on, 15 s after growth stopped
+}
+
 TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm", "[detect][m2]") {
   auto d = make(Method::m2, Variant::standard);
   const Outcome o = run(*d, 40, 0.5);
