@@ -129,7 +129,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // keep it. Our choice: the rules measure the segmented foreground, which shrinks as the
     // background learns a lasting plume's body (its base and edges stay), while the smoke
     // itself does not shrink below 30 m^2 or stop being over burnable ground. Pooled over four
-    // suite seeds: cd +0.004 (m1) and +0.005 (m3) at no added false alarm (docs/EVALUATION.md).
+    // suite seeds, when added: cd +0.004 (m1), +0.005 (m3), no added false alarm (EVALUATION.md).
     const bool passed = verdict.pass && (rules || track.alarmed);
     track.passes = passed ? track.passes + 1 : 0;
     track.fails = passed ? 0 : track.fails + 1;
