@@ -227,8 +227,8 @@ class Method3 final : public MethodBase {
     // its segmented region stops growing in 3 of 4 steps and the alarm would be released while
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
     // (docs/EVALUATION.md).
-    v.pass = colour && texture && (dynamic || track.alarmed) && context_ok &&
-             c.bbox.height >= p_.min_height_px;
+    v.keep = colour && texture && context_ok && c.bbox.height >= p_.min_height_px;
+    v.pass = *v.keep && dynamic;
     return v;
   }
 

@@ -125,12 +125,13 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
     track.record(
         {t_s, r.pixel_count, min_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
-    // The §5 rules verify an alarm before it is raised; once raised, the method's own clues
-    // keep it. Our choice: the rules measure the segmented foreground, which shrinks as the
-    // background learns a lasting plume's body (its base and edges stay), while the smoke
-    // itself does not shrink below 30 m^2 or stop being over burnable ground. Pooled over four
-    // suite seeds, when added: cd +0.004 (m1), +0.005 (m3), no added false alarm (EVALUATION.md).
-    const bool passed = verdict.pass && (rules || track.alarmed);
+    // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
+    // is raised; once raised, the method's per-frame clues keep it. Our choice: the rules
+    // measure the segmented foreground, which shrinks as the background learns a lasting
+    // plume's body (its base and edges stay), while the smoke itself does not shrink below
+    // 30 m^2 or stop being over burnable ground. Pooled over four suite seeds, when added:
+    // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION.md).
+    const bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
     track.passes = passed ? track.passes + 1 : 0;
     track.fails = passed ? 0 : track.fails + 1;
     if (track.fails >= kReleaseFrames) track.alarmed = false;

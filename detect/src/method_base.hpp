@@ -3,6 +3,7 @@
 // blur, tracking, the §5 region rules and the confirmation over frames.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,7 +25,10 @@ struct FrameInput {
 
 struct Verdict {
   std::uint32_t stages = 0;
-  bool pass = false;
+  bool pass = false;  // the method's clues raise an alarm
+  // ... and keep a raised one: the per-frame clues only, without the tests over time, which
+  // verify a young plume before the alarm (empty: as pass).
+  std::optional<bool> keep;
   double score = 0;
 };
 
