@@ -8,13 +8,8 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 vigil="${VIGIL_BUILD_DIR:-$root/build}/host/vigil"
 out="${1:-$root/out/evaluation}"
 seed="${2:-1}"
-dem="$root/../shared/data/dem/N47E009.hgt"
-real=()
-if [ -f "$dem" ]; then
-  real=(--real-site "$root/examples/pfaender.toml" --real-dem "$dem")
-fi
-rm -rf "$out/suite" "$out/report" "$out/ablation" "$out/floor"
-"$vigil" sim suite --out "$out/suite" --seed "$seed" "${real[@]}"
+rm -rf "$out/report" "$out/ablation" "$out/floor"
+"$root/scripts/render_suite.sh" "$out/suite" "$seed"
 "$vigil" eval --dataset "$out/suite" --method all --variant both --out "$out/report"
 # Each adaptation alone (variants only-<adaptation>), in a report of its own.
 for method in m1 m2 m3; do

@@ -10,18 +10,13 @@ out="${1:-$root/out/seeds}"
 shift || true
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4)
-dem="$root/../shared/data/dem/N47E009.hgt"
-real=()
-if [ -f "$dem" ]; then
-  real=(--real-site "$root/examples/pfaender.toml" --real-dem "$dem")
-fi
 pooled=()
 for seed in "${seeds[@]}"; do
-  rm -rf "$out/seed$seed" "$out/report$seed"
-  "$vigil" sim suite --out "$out/seed$seed" --seed "$seed" "${real[@]}"
+  rm -rf "$out/report$seed"
+  "$root/scripts/render_suite.sh" "$out/seed$seed" "$seed"
   "$vigil" eval --dataset "$out/seed$seed" --method all --variant both --out "$out/report$seed"
   pooled+=(--dataset "$out/seed$seed")
 done
 rm -rf "$out/pooled"
 "$vigil" eval "${pooled[@]}" --method all --variant both --out "$out/pooled"
-echo "tables: $out/report{$(IFS=,; echo "${seeds[*]}")}/tables.md, pooled: $out/pooled/tables.md"
+echo "tables: $out/reportN/tables.md for seeds ${seeds[*]}; pooled: $out/pooled/tables.md"

@@ -139,9 +139,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       r.stages_passed |= stage::confirmed;
       track.alarmed = true;
     }
-    // The clues and the §5 rules decide when an alarm is raised; once raised it stays while the
-    // track is seen and its clues have not failed kReleaseFrames times in a row, in both
-    // variants alike: clues flicker frame to frame on a plume that is still there.
+    // A raised alarm stays while the track is seen and has not failed kReleaseFrames times in a
+    // row, in both variants alike: clues flicker frame to frame on a plume that is still there.
     r.alarm = track.alarmed;
     out.regions.push_back(std::move(r));
   }
