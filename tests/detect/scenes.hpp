@@ -36,9 +36,10 @@ inline cv::Mat with_noise(const cv::Mat& bgr, int frame, double sigma = 1.5) {
   return out;
 }
 
-// A grey disc blended over the frame with the given opacity, its edge feathered over a few
-// pixels as smoke's is.
-inline cv::Mat with_plume(const cv::Mat& bgr, cv::Point centre, int radius_px, double opacity) {
+// A grey disc (of level `grey`) blended over the frame with the given opacity, its edge feathered
+// over a few pixels as smoke's is.
+inline cv::Mat with_plume(const cv::Mat& bgr, cv::Point centre, int radius_px, double opacity,
+                          double grey = 185) {
   cv::Mat1f alpha(bgr.size(), 0.0f);
   cv::circle(alpha, centre, radius_px, float(opacity), cv::FILLED);
   cv::GaussianBlur(alpha, alpha, cv::Size(0, 0), 1.5);
@@ -49,7 +50,7 @@ inline cv::Mat with_plume(const cv::Mat& bgr, cv::Point centre, int radius_px, d
       if (a < 0.02f) continue;
       auto& p = out.at<cv::Vec3b>(v, u);
       for (int k = 0; k < 3; ++k)
-        p[k] = cv::saturate_cast<uchar>((1 - a) * p[k] + a * 185);
+        p[k] = cv::saturate_cast<uchar>((1 - a) * p[k] + a * grey);
     }
   return out;
 }

@@ -133,6 +133,36 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
   CHECK(alarms == 0);
 }
 
+TEST_CASE("Method 3: a patch that darkens the land, as a cloud shadow does, is no alarm",
+          "[detect][m3]") {
+  // Hazy, light grey-green terrain (far land), and a patch that grows and rises in place like
+  // the test plume, grey enough for the colour model either way: blended towards grey 205 it
+  // lightens the land as smoke does, towards grey 100 it darkens it as a shadow does.
+  cv::Mat bg;
+  cv::addWeighted(vigil::test::textured_background(kSize), 0.3,
+                  cv::Mat(kSize, CV_8UC3, cv::Scalar(150, 160, 150)), 0.7, 0, bg);
+  const auto alarms = [&](double grey, double land_lift_min) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::standard;
+    c.overrides["land_lift_min"] = land_lift_min;
+    auto d = make_detector(c, {});
+    int n = 0;
+    for (int k = 0; k < 40; ++k) {
+      const int radius = 8 + std::max(k - 10, 0) / 2;
+      cv::Mat frame = bg;
+      if (k >= 10)
+        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.5, grey);
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        n += r.alarm && r.bbox.contains(kSource);
+    }
+    return n;
+  };
+  CHECK(alarms(205, 0) > 0);
+  CHECK(alarms(100, 0) == 0);
+  CHECK(alarms(100, -1000) > 0);  // the rule off: the shadow passes every other clue
+}
+
 TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no alarm",
           "[detect][m3]") {
   // The edge of a lasting change (left by a passing shadow): crisp, noise-free, it grows for
