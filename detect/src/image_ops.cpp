@@ -44,6 +44,13 @@ double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
 
 }  // namespace
 
+double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
+                      const cv::Mat1b& mask) {
+  cv::Mat1f now;
+  frame(roi).convertTo(now, CV_32F);
+  return cv::mean(now - background(roi), mask)[0];
+}
+
 double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
   roi &= cv::Rect(0, 0, image.cols, image.rows);
   CV_Assert(mask.empty() || mask.size() == roi.size());

@@ -40,6 +40,11 @@ struct Method1Params {
   // needs the vote on `confirm_frames` consecutive frames: 3, chosen by the sweep of the standard
   // variant on the suite (docs/EVALUATION.md; A.1 suggests ~5 at 1 fps).
   double vote_min = 4;
+  // And a veto: the region must lighten what lies behind it by more than this on average (grey
+  // levels), as Method 3's land regions must (its comment gives why). Method 1 has no context to
+  // exempt the sky with; no smoke region of the suite was darker than the sky behind it (cd
+  // unchanged pooled over four seeds, fa 0.241 -> 0.196 standard, 0.068 -> 0.031 adaptive).
+  double lift_min_grey = 0;
   double confirm_frames = 3;
 
   ParamTable table() {
@@ -53,6 +58,7 @@ struct Method1Params {
     t.add("flicker_min", &flicker_min);
     t.add("convex_lines_min", &convex_lines_min);
     t.add("vote_min", &vote_min);
+    t.add("lift_min", &lift_min_grey);
     t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
     return t;
@@ -123,7 +129,8 @@ class Method1 final : public MethodBase {
       v.stages |= stage::convex;
     }
     v.score = vote;
-    v.pass = vote >= p_.vote_min && c.bbox.height >= p_.min_height_px;
+    v.pass = vote >= p_.vote_min && c.bbox.height >= p_.min_height_px &&
+             mean_lift_grey(in.luma, background_.background(), c.bbox, c.mask) > p_.lift_min_grey;
     if (v.pass) v.stages |= stage::vote;
     return v;
   }

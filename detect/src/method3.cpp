@@ -65,7 +65,7 @@ struct Method3Params {
   // front of, while a cloud shadow creeping along a valley darkens it (our choice; the
   // shadow-versus-object test of the change-detection literature, e.g. Cucchiara et al. 2003).
   // Sky regions are exempt: grey smoke against bright sky can be darker than the sky.
-  double land_lift_min_grey = 0;
+  double lift_min_grey = 0;
   // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
   // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
   // sky ends after this many pixels down a column that are neither.
@@ -87,7 +87,7 @@ struct Method3Params {
     t.add("growth_span_s", &growth_span_s);
     t.add("min_height_px", &min_height_px);
     t.add("frozen_steps", &frozen_steps);
-    t.add("land_lift_min", &land_lift_min_grey);
+    t.add("lift_min", &lift_min_grey);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -190,13 +190,6 @@ class Method3 final : public MethodBase {
                p_.stay_fraction_min * std::min(now.bbox.area(), span->bbox.area());
   }
 
-  // Mean of I - B over the region's mask, grey levels.
-  double lift_grey(const Candidate& c, const cv::Mat1b& luma) const {
-    cv::Mat1f now;
-    luma(c.bbox).convertTo(now, CV_32F);
-    return cv::mean(now - background_.background()(c.bbox), c.mask)[0];
-  }
-
   // Majority context of the region's pixels.
   Context context_of(const Candidate& c) const {
     int counts[3] = {0, 0, 0};
@@ -229,7 +222,8 @@ class Method3 final : public MethodBase {
     const bool dynamic = dynamics(track);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water.
-    const bool lifts = where == kSky || lift_grey(c, in.luma) > p_.land_lift_min_grey;
+    const bool lifts = where == kSky || mean_lift_grey(in.luma, background_.background(), c.bbox,
+                                                       c.mask) > p_.lift_min_grey;
     const bool context_ok =
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||

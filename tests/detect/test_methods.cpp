@@ -133,19 +133,19 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
   CHECK(alarms == 0);
 }
 
-TEST_CASE("Method 3: a patch that darkens the land, as a cloud shadow does, is no alarm",
-          "[detect][m3]") {
+TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow does, is no alarm",
+          "[detect][m1][m3]") {
   // Hazy, light grey-green terrain (far land), and a patch that grows and rises in place like
-  // the test plume, grey enough for the colour model either way: blended towards grey 205 it
+  // the test plume, grey enough for the colour models either way: blended towards grey 205 it
   // lightens the land as smoke does, towards grey 100 it darkens it as a shadow does.
   cv::Mat bg;
   cv::addWeighted(vigil::test::textured_background(kSize), 0.3,
                   cv::Mat(kSize, CV_8UC3, cv::Scalar(150, 160, 150)), 0.7, 0, bg);
-  const auto alarms = [&](double grey, double land_lift_min) {
+  const auto alarms = [&](Method method, double grey, double lift_min) {
     DetectorConfig c;
-    c.method = Method::m3;
+    c.method = method;
     c.variant = Variant::standard;
-    c.overrides["land_lift_min"] = land_lift_min;
+    c.overrides["lift_min"] = lift_min;
     auto d = make_detector(c, {});
     int n = 0;
     for (int k = 0; k < 40; ++k) {
@@ -158,9 +158,12 @@ TEST_CASE("Method 3: a patch that darkens the land, as a cloud shadow does, is n
     }
     return n;
   };
-  CHECK(alarms(205, 0) > 0);
-  CHECK(alarms(100, 0) == 0);
-  CHECK(alarms(100, -1000) > 0);  // the rule off: the shadow passes every other clue
+  for (const Method method : {Method::m1, Method::m3}) {
+    CAPTURE(to_string(method));
+    CHECK(alarms(method, 205, 0) > 0);
+    CHECK(alarms(method, 100, 0) == 0);
+    CHECK(alarms(method, 100, -1000) > 0);  // the rule off: the shadow passes every other clue
+  }
 }
 
 TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no alarm",

@@ -24,6 +24,11 @@ double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask)
 // The number of 2x2 blocks wavelet_energy() sums over, for a per-block noise floor.
 int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask);
 
+// The mean of frame - background over the pixels of mask (roi-sized) in roi, grey levels: how
+// much a region lightens (> 0) or darkens (< 0) what lies behind it.
+double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
+                      const cv::Mat1b& mask);
+
 // Calls at(x, y) with each column x of a 0/255 mask that holds a pixel and the row y of its
 // lowest one: a region's foot, where smoke rises from the ground (the FRI rule, Method 3's
 // silhouette). Stops early when at() returns true; returns whether one did.
