@@ -63,6 +63,8 @@ std::vector<cv::Mat> make_frames(int count) {
 
 // Maps of the same view: sky above the horizon row, distance from 40 km at the horizon to 300 m
 // at the bottom, coverage growing with distance squared, a uniform fire risk.
+constexpr double kRadPerPixel = 0.0006;
+
 detect::SceneMaps make_maps() {
   detect::SceneMaps m;
   m.pixel_class = cv::Mat1b(kSize, 0);
@@ -72,10 +74,11 @@ detect::SceneMaps make_maps() {
   m.fri = cv::Mat1f(kSize, 0.5f);
   m.lat_deg = cv::Mat1d(kSize, 45.0);
   m.lon_deg = cv::Mat1d(kSize, 15.0);
+  m.focal_length_px = 1.0 / kRadPerPixel;
   for (int v = kHorizonRow; v < kSize.height; ++v) {
     const double t = double(v - kHorizonRow) / (kSize.height - kHorizonRow);
     const double d = 40000.0 * std::pow(300.0 / 40000.0, t);
-    const double pixel_m = d * 0.0006;  // 0.6 mrad per pixel
+    const double pixel_m = d * kRadPerPixel;
     m.distance_m.row(v).setTo(d);
     m.coverage_m2.row(v).setTo(pixel_m * pixel_m);
   }

@@ -58,6 +58,11 @@ void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
   check_size(maps.distance_m, frame_size, "distance");
   check_size(maps.coverage_m2, frame_size, "coverage");
   check_size(maps.fri, frame_size, "fri");
+  if (!(maps.focal_length_px >= 0 && std::isfinite(maps.focal_length_px)))
+    throw std::invalid_argument(
+        "maps: the focal length must be a positive number of pixels (or 0 "
+        "= unknown), not " +
+        std::to_string(maps.focal_length_px));
   if (maps.distance_m.empty() || maps.coverage_m2.empty())
     throw std::invalid_argument("maps: the class layer comes without distance or coverage");
   for (int v = 0; v < frame_size.height; ++v)
@@ -95,14 +100,19 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   if (ground.empty()) return out;
   std::sort(ground.begin(), ground.end());
   const double d_min = ground.front(), d_max = ground.back();
-  const double d_ref = ground[std::size_t(params.blur_reference_quantile * (ground.size() - 1))];
+  const double blur_max = std::clamp(params.blur_max_px, 1.0, 255.0);
+  // The distance at which the blur is blur_max long: where a sway of the given amplitude spans
+  // blur_max pixels (L = A f / D), or without a focal length A.5's quantile of the ground.
+  const double d_ref =
+      maps.focal_length_px > 0
+          ? params.blur_sway_amplitude_m * maps.focal_length_px / blur_max
+          : ground[std::size_t(params.blur_reference_quantile * (ground.size() - 1))];
   // Our choice: g runs linearly in log distance. A preset's ground spans three decades (100 m to
   // tens of km); linear in metres would make everything nearer than half the horizon distance
   // less sensitive, the 1-14 km where smoke is watched for included (ALGORITHMS.md A.5.1 names
   // the log mapping as the alternative).
   const double log_min = std::log(std::max(d_min, 1.0));
   const double log_span = std::max(std::log(std::max(d_max, 1.0)) - log_min, 1e-6);
-  const double blur_max = std::clamp(params.blur_max_px, 1.0, 255.0);
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
       const std::uint8_t c = maps.pixel_class(v, u);

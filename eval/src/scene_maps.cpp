@@ -31,6 +31,7 @@ detect::SceneMaps load_scene_maps(const std::filesystem::path& db_path, const st
   fill(out.coverage_m2, m.coverage_m2, w, h);
   fill(out.lat_deg, m.lat_deg, w, h);
   fill(out.lon_deg, m.lon_deg, w, h);
+  if (const auto record = store.preset(camera, preset)) out.focal_length_px = record->fx_px;
   if (store.latest_set(camera, preset, storage::kFireRiskKind))
     fill(out.fri,
          storage::fire_risk_from_layers(store.read_layers(camera, preset, storage::kFireRiskKind),

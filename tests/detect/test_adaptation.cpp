@@ -162,6 +162,28 @@ TEST_CASE("the distance blur attenuates near horizontal jitter and keeps a risin
   CHECK(rise_blurred > 0.8 * rise);
 }
 
+TEST_CASE("the distance blur is as long as a sway of vegetation spans, given the focal length",
+          "[detect]") {
+  const cv::Size size(100, 20);
+  // A preset whose ground starts 1.3 km from the mast (the real tile's p02).
+  auto far_preset = flat_maps(size, 1.0, 0.6, 1300, 10000);
+  // Without a focal length, A.5's reference (the nearest 5 % of the ground) blurs its nearest
+  // ground by the full 9 px ...
+  const ParameterMaps by_quantile = build_parameter_maps(far_preset, size, {}, {}, true);
+  CHECK(by_quantile.blur_radius_px(10, 0) == 4);
+  // ... with f = 1423 px a 0.5-m sway spans 0.5 * 1423 / 1300 = 0.55 px there: no blur at all.
+  far_preset.focal_length_px = 1423;
+  CHECK_FALSE(build_parameter_maps(far_preset, size, {}, {}, true).blur_active);
+  // Ground near the mast: L = round(0.5 * 1423 / D), at most 9 px.
+  auto near_preset = flat_maps(size, 1.0, 0.6, 50, 150);
+  near_preset.focal_length_px = 1423;
+  const ParameterMaps near = build_parameter_maps(near_preset, size, {}, {}, true);
+  CHECK(near.blur_radius_px(10, 0) == 4);   // 14 px, clamped to 9
+  CHECK(near.blur_radius_px(10, 99) == 2);  // 4.7 -> 5 px at 150 m
+  near_preset.focal_length_px = std::nan("");
+  CHECK_THROWS_WITH(validate_maps(near_preset, size), Catch::Contains("focal length"));
+}
+
 TEST_CASE("variable_horizontal_box is a mean over each pixel's own window", "[detect]") {
   cv::Mat1b in(1, 6);
   in << 0, 10, 20, 30, 40, 50;

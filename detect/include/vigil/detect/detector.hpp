@@ -19,6 +19,9 @@ struct SceneMaps {
   cv::Mat1f coverage_m2;  // m^2 per pixel, NaN without ground point
   cv::Mat1f fri;          // fire risk index 0..1, NaN without ground point
   cv::Mat1d lat_deg, lon_deg;
+  // The preset's horizontal focal length, px (0 = unknown): how many pixels a metre spans at a
+  // distance, for the distance blur (adaptation.hpp).
+  double focal_length_px = 0;
   bool empty() const { return pixel_class.empty(); }
 };
 

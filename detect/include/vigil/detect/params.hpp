@@ -35,9 +35,17 @@ inline constexpr double kGrowthSigmas = 6.0;
 
 // Our choices for the free parts of the adaptations (ALGORITHMS.md A.5 [SUG]).
 struct AdaptationParams {
-  // Longest horizontal blur, px, reached at the reference distance (the nearest 5 % of the
-  // ground pixels); beyond it the length falls as D_ref / D.
+  // Longest horizontal blur, px (A.5 [SUG]). The length is the span in pixels of a sway of
+  // vegetation, L = A f / D for a sway amplitude A at distance D with the preset's focal length f
+  // (our choice): the jitter the blur is there to average out has a size in metres, so its size
+  // in pixels is set by the distance and the lens, not by the preset's own nearest ground. A.5
+  // suggests L = L_max D_ref / D with D_ref the nearest 5 % of the preset's ground distances,
+  // which matches on a preset whose ground starts near the mast (D_ref 73-85 m on the suite's
+  // generated terrain, f = 1423 px: A = 0.46-0.54 m), but blurs a preset whose nearest ground is
+  // 1.3 km (the real tile's) by 5 px at 3.5 km, wiping out a plume 4 px wide there. The quantile
+  // rule stays for maps without a focal length.
   double blur_max_px = 9.0;
+  double blur_sway_amplitude_m = 0.5;
   double blur_reference_quantile = 0.05;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
