@@ -61,10 +61,10 @@ std::vector<cv::Mat> make_frames(int count) {
   return frames;
 }
 
+constexpr double kRadPerPixel = 0.0006;  // the view's angle per pixel (focal length 1667 px)
+
 // Maps of the same view: sky above the horizon row, distance from 40 km at the horizon to 300 m
 // at the bottom, coverage growing with distance squared, a uniform fire risk.
-constexpr double kRadPerPixel = 0.0006;
-
 detect::SceneMaps make_maps() {
   detect::SceneMaps m;
   m.pixel_class = cv::Mat1b(kSize, 0);

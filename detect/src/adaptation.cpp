@@ -59,10 +59,8 @@ void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
   check_size(maps.coverage_m2, frame_size, "coverage");
   check_size(maps.fri, frame_size, "fri");
   if (!(maps.focal_length_px >= 0 && std::isfinite(maps.focal_length_px)))
-    throw std::invalid_argument(
-        "maps: the focal length must be a positive number of pixels (or 0 "
-        "= unknown), not " +
-        std::to_string(maps.focal_length_px));
+    throw std::invalid_argument("maps: the focal length must be 0 (unknown) or positive, px, not " +
+                                std::to_string(maps.focal_length_px));
   if (maps.distance_m.empty() || maps.coverage_m2.empty())
     throw std::invalid_argument("maps: the class layer comes without distance or coverage");
   for (int v = 0; v < frame_size.height; ++v)
