@@ -24,7 +24,12 @@ struct Method2Params {
   double persistence_s = 5;  // a bin must stay active this long (A.2: P = 5 s)
   // Growth between an evaluation and the one growth_window_s earlier: 0 <= dA <= 50 % + 2 bins.
   double growth_window_s = 5, growth_fraction_max = 0.5, growth_bins_extra = 2;
-  double components_max = 3;         // real incipient smoke is a few compact blobs
+  // Real incipient smoke is a few compact blobs. Our choice: the components are counted among the
+  // persistent bins that also rise above the base threshold (blue_rise_grey unscaled). The limit
+  // tells a scene-wide change from smoke; the adaptive variant's lowered far thresholds (§5,
+  // -10 %) must not add components to it. Counted at the scaled thresholds, a far horizon band's
+  // extra active bins pushed the count over the limit and hid near plumes (docs/EVALUATION.md).
+  double components_max = 3;
   double active_fraction_max = 0.2;  // more than 20 % of the image active: illumination
   double min_bins = 2;
 
@@ -63,6 +68,7 @@ class Method2 final : public MethodBase {
                    bin_scale_, bins, 0, 0, cv::INTER_AREA);
     }
     persistent_.create(bins);
+    persistent_at_base_.create(bins);
     const float a = float(p_.reference_alpha);
     int active_bins = 0;
     for (int v = 0; v < bins.height; ++v)
@@ -79,11 +85,16 @@ class Method2 final : public MethodBase {
           ref = a * ref + (1 - a) * b;
         }
         persistent_(v, u) = active && in.t_s - since >= p_.persistence_s ? 255 : 0;
+        persistent_at_base_(v, u) = persistent_(v, u) && b - ref > p_.blue_rise_grey ? 255 : 0;
       }
     illumination_ = active_bins > p_.active_fraction_max * bins.area();
     std::vector<Candidate> cells =
         candidates_of(persistent_, int(p_.min_bins), 1, components_scratch_);
-    components_ = int(cells.size());
+    components_ =
+        threshold_scale().empty()
+            ? int(cells.size())
+            : int(candidates_of(persistent_at_base_, int(p_.min_bins), 1, components_scratch_)
+                      .size());
     // Bins back to frame pixels.
     std::vector<Candidate> out;
     for (auto& cell : cells) {
@@ -122,7 +133,7 @@ class Method2 final : public MethodBase {
 
   Method2Params p_;
   int bin_;
-  cv::Mat1b blue_, binned_, persistent_;
+  cv::Mat1b blue_, binned_, persistent_, persistent_at_base_;
   ComponentScratch components_scratch_;
   cv::Mat1f reference_, active_since_, bin_scale_;
   bool illumination_ = false;

@@ -354,3 +354,33 @@ TEST_CASE("bad input: no maps for adaptive, wrong frames, bad maps, unknown para
   CHECK_THROWS_AS(parse_method("m4"), std::invalid_argument);
   CHECK(method_parameters(Method::m2).size() > 3);
 }
+
+TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no component",
+          "[detect][m2][adaptive]") {
+  // Four static far patches (right edge, threshold 6 x 0.91 grey) whose blue rises by exactly
+  // 6 grey: active at the adaptive far threshold, not at the base one (6 > 6 is false). A near
+  // plume (left) must still alarm: five components at the scaled thresholds would veto it. With
+  // a 7-grey rise the patches count at the base threshold too, and the limit holds.
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const cv::Point source(60, 145);
+  auto plume_alarms = [&](int patch_rise_grey) {
+    auto d = make(Method::m2, Variant::adaptive, flat_maps(kSize, 2.0));
+    int alarms = 0;
+    for (int k = 0; k < 40; ++k) {
+      cv::Mat frame = bg.clone();
+      if (k >= 5)
+        for (int p = 0; p < 4; ++p) {
+          cv::Mat patch = frame(cv::Rect(288, 20 + 40 * p, 12, 8));
+          cv::add(patch, cv::Scalar(patch_rise_grey, 0, 0), patch);
+        }
+      const int radius = 8 + std::max(k - 10, 0) / 2;
+      if (k >= 10)
+        frame = vigil::test::with_plume(frame, {source.x, kBaseRow - radius}, radius, 0.5);
+      for (const auto& r : d->process(frame, k).regions)
+        alarms += r.alarm && r.bbox.contains(source);
+    }
+    return alarms;
+  };
+  CHECK(plume_alarms(6) >= 15);
+  CHECK(plume_alarms(7) == 0);
+}
