@@ -45,6 +45,11 @@ for n in 2 5 8; do
   done
 done
 for b in 4 6 8; do run m2 "blue_rise=$b"; done
+# Method 3's slow motion, at the settings above: the weight of the running mean of its input
+# (0 = the frames themselves) and the floor of the Collins threshold (grey levels).
+for a in 0 0.5 0.7 0.8; do
+  for t in 2 2.5 3; do run m3 "input_alpha=$a" "t_min=$t"; done
+done
 
 column -s, -t "$table"
 echo "best per method (global MCC; settings within 0.005 of the best count as tied, and of those"

@@ -18,7 +18,14 @@ namespace {
 enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 
 struct Method3Params {
-  CollinsParams background{0.95, 0.995, 5.0, 6.0, 3.0, 60.0, true};  // A.3: slow background
+  CollinsParams background{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};  // A.3: slow background
+  // Slow motion (A.3 step 2) on a running mean of the frames, M_n = a M_n-1 + (1 - a) I_n, not on
+  // the frames themselves: sensor and JPEG noise, which changes every frame, falls ~1.7x at
+  // a = 0.5, while smoke, which changes over seconds, passes (a 1.4-s time constant at 1 fps).
+  // The Collins thresholds settle lower, and their floor (t_min) comes down with them. Both
+  // chosen by the sweep of the standard variant (docs/EVALUATION.md): a 0.5, t_min 2 grey;
+  // without the mean (a 0) the sweep keeps A.1's floor of 3.
+  double input_alpha = 0.5;
   double min_pixels = 6;
   double merge_gap_px = 3;
   // Colour: the fallback smoke model of A.3 [SUG] — greyish and mid-bright: HSI saturation below
@@ -78,6 +85,7 @@ struct Method3Params {
   ParamTable table() {
     ParamTable t;
     add_parameters(t, background);
+    t.add("input_alpha", &input_alpha);
     t.add("min_pixels", &min_pixels);
     t.add("colour_fraction_min", &colour_fraction_min);
     t.add("saturation_max", &saturation_max);
@@ -141,7 +149,13 @@ class Method3 final : public MethodBase {
       segment(in.bgr);
       segmented_t_s_ = in.t_s;
     }
-    background_.apply(in.luma, threshold_scale(), foreground_);
+    // The running mean in float, handed on rounded to grey levels as the frames are.
+    if (luma_mean_.empty() || !(p_.input_alpha > 0))
+      in.luma.convertTo(luma_mean_, CV_32F);
+    else
+      cv::accumulateWeighted(in.luma, luma_mean_, 1 - p_.input_alpha);
+    luma_mean_.convertTo(slow_luma_, CV_8U);
+    background_.apply(slow_luma_, threshold_scale(), foreground_);
     return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
                          components_scratch_);
   }
@@ -216,14 +230,14 @@ class Method3 final : public MethodBase {
     v.stages = stage::motion;
     const Context where = context_of(c);
     const bool colour = colour_fraction(c, in.bgr) >= p_.colour_fraction_min;
-    const double e_n = wavelet_energy(in.luma, c.bbox, c.mask);
+    const double e_n = wavelet_energy(slow_luma_, c.bbox, c.mask);
     const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask);
     const bool flat = e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask);
     const bool texture = flat || e_n / e_b < p_.energy_ratio_max;
     const bool dynamic = dynamics(track);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water.
-    const bool lifts = where == kSky || mean_lift_grey(in.luma, background_.background(), c.bbox,
+    const bool lifts = where == kSky || mean_lift_grey(slow_luma_, background_.background(), c.bbox,
                                                        c.mask) > p_.lift_min_grey;
     const bool context_ok =
         lifts &&
@@ -248,7 +262,8 @@ class Method3 final : public MethodBase {
   Method3Params p_;
   CollinsBackground background_;
   ComponentScratch components_scratch_;
-  cv::Mat1b context_, foreground_;
+  cv::Mat1b context_, foreground_, slow_luma_;
+  cv::Mat1f luma_mean_;
   double segmented_t_s_ = -1e300;
 };
 

@@ -384,3 +384,35 @@ TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no co
   CHECK(plume_alarms(6) >= 15);
   CHECK(plume_alarms(7) == 0);
 }
+
+TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw frames hide in noise",
+          "[detect][m3]") {
+  // Sensor noise of 8 grey: on the raw frames the Collins threshold settles near 5 x its mean
+  // deviation, above the faint plume's contrast (0.15 x 65 grey); on the running mean (a = 0.5,
+  // the default) the noise falls ~1.7x and the threshold with it. A static scene stays quiet either
+  // way. Far terrain seen through haze: the texture, faded towards grey.
+  cv::Mat bg;
+  cv::addWeighted(vigil::test::textured_background(kSize), 0.4,
+                  cv::Mat(kSize, CV_8UC3, cv::Scalar(140, 140, 140)), 0.6, 0, bg);
+  auto alarms = [&](double input_alpha, double opacity) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::standard;
+    c.overrides["input_alpha"] = input_alpha;
+    auto d = make_detector(c, {});
+    int n = 0;
+    for (int k = 0; k < 60; ++k) {
+      const int radius = 8 + std::max(k - 10, 0) / 2;
+      cv::Mat frame = bg;
+      if (opacity > 0 && k >= 10)
+        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, opacity);
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k, 8.0), k).regions)
+        n += r.alarm && (opacity == 0 || r.bbox.contains(kSource));
+    }
+    return n;
+  };
+  CHECK(alarms(0.5, 0.15) >= 30);  // of the 50 frames with the plume
+  CHECK(alarms(0.0, 0.15) <= 10);
+  CHECK(alarms(0.5, 0.0) == 0);
+  CHECK(alarms(0.0, 0.0) == 0);
+}
