@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <stdexcept>
+#include <string>
 
 #include "method_base.hpp"
 #include "methods_internal.hpp"
@@ -106,6 +108,11 @@ class Method3 final : public MethodBase {
  public:
   Method3(const DetectorConfig& config, const SceneMaps& maps, const Method3Params& p)
       : MethodBase(config, maps, true), p_(p), background_(p.background) {
+    if (!(p.input_alpha >= 0 && p.input_alpha < 1))
+      throw std::invalid_argument(name() +
+                                  ": input_alpha must be in [0, 1) (1 would hold the "
+                                  "input at its first frame), not " +
+                                  std::to_string(p.input_alpha));
     if (adaptive()) {
       // The context from the maps: no terrain hit (sky, beyond the DEM) = sky; water = water.
       context_ = cv::Mat1b(maps.pixel_class.size());

@@ -351,6 +351,12 @@ TEST_CASE("bad input: no maps for adaptive, wrong frames, bad maps, unknown para
   c.overrides["no_such_thing"] = 1;
   CHECK_THAT(message_of<std::invalid_argument>([&] { make_detector(c, {}); }),
              Catch::Contains("unknown parameter 'no_such_thing'") && Catch::Contains("alpha"));
+  DetectorConfig frozen_input;
+  frozen_input.method = Method::m3;
+  frozen_input.variant = Variant::standard;
+  frozen_input.overrides["input_alpha"] = 1;
+  CHECK_THAT(message_of<std::invalid_argument>([&] { make_detector(frozen_input, {}); }),
+             Catch::Contains("m3-standard: input_alpha must be in [0, 1)"));
   CHECK_THROWS_AS(parse_method("m4"), std::invalid_argument);
   CHECK(method_parameters(Method::m2).size() > 3);
 }
