@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <string>
 
 #include "expect_error.hpp"
 #include "scenes.hpp"
@@ -56,6 +57,52 @@ std::unique_ptr<Detector> make(Method m, Variant v, const SceneMaps& maps = {},
   c.variant = v;
   c.adaptations = on;
   return make_detector(c, maps);
+}
+
+// Terrain seen through haze: the test texture blended towards a haze colour.
+cv::Mat hazy_background(double texture_weight, cv::Scalar haze) {
+  cv::Mat bg;
+  cv::addWeighted(vigil::test::textured_background(kSize), texture_weight,
+                  cv::Mat(kSize, CV_8UC3, haze), 1 - texture_weight, 0, bg);
+  return bg;
+}
+
+struct PlumeScene {
+  cv::Mat background;
+  int frames = 40;
+  double opacity = 0.5;  // 0: no plume, a static scene
+  double grey = 185;
+  double noise_sigma = 1.5;
+};
+
+struct AlarmCount {
+  int on_source = 0;  // alarm regions that contain the plume's source, summed over frames
+  int anywhere = 0;
+};
+
+// A standard detector of `method`, one parameter overridden, on the test plume (from frame 10,
+// growing upwards from row kBaseRow) over the scene's background.
+AlarmCount standard_alarms(Method method, const std::string& parameter, double value,
+                           const PlumeScene& scene) {
+  DetectorConfig c;
+  c.method = method;
+  c.variant = Variant::standard;
+  c.overrides[parameter] = value;
+  auto d = make_detector(c, {});
+  AlarmCount n;
+  for (int k = 0; k < scene.frames; ++k) {
+    const int radius = 8 + std::max(k - 10, 0) / 2;
+    cv::Mat frame = scene.background;
+    if (scene.opacity > 0 && k >= 10)
+      frame = vigil::test::with_plume(scene.background, {kSource.x, kBaseRow - radius}, radius,
+                                      scene.opacity, scene.grey);
+    for (const auto& r :
+         d->process(vigil::test::with_noise(frame, k, scene.noise_sigma), k).regions) {
+      n.on_source += r.alarm && r.bbox.contains(kSource);
+      n.anywhere += r.alarm;
+    }
+  }
+  return n;
 }
 
 }  // namespace
@@ -138,25 +185,11 @@ TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow doe
   // Hazy, light grey-green terrain (far land), and a patch that grows and rises in place like
   // the test plume, grey enough for the colour models either way: blended towards grey 205 it
   // lightens the land as smoke does, towards grey 100 it darkens it as a shadow does.
-  cv::Mat bg;
-  cv::addWeighted(vigil::test::textured_background(kSize), 0.3,
-                  cv::Mat(kSize, CV_8UC3, cv::Scalar(150, 160, 150)), 0.7, 0, bg);
+  const cv::Mat bg = hazy_background(0.3, cv::Scalar(150, 160, 150));
   const auto alarms = [&](Method method, double grey, double lift_min) {
-    DetectorConfig c;
-    c.method = method;
-    c.variant = Variant::standard;
-    c.overrides["lift_min"] = lift_min;
-    auto d = make_detector(c, {});
-    int n = 0;
-    for (int k = 0; k < 40; ++k) {
-      const int radius = 8 + std::max(k - 10, 0) / 2;
-      cv::Mat frame = bg;
-      if (k >= 10)
-        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.5, grey);
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-        n += r.alarm && r.bbox.contains(kSource);
-    }
-    return n;
+    PlumeScene scene{bg};
+    scene.grey = grey;
+    return standard_alarms(method, "lift_min", lift_min, scene).on_source;
   };
   for (const Method method : {Method::m1, Method::m3}) {
     CAPTURE(to_string(method));
@@ -396,26 +429,13 @@ TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw fra
   // Sensor noise of 8 grey: on the raw frames the Collins threshold settles near 5 x its mean
   // deviation, above the faint plume's contrast (0.15 x 65 grey); on the running mean (a = 0.5,
   // the default) the noise falls ~1.7x and the threshold with it. A static scene stays quiet either
-  // way. Far terrain seen through haze: the texture, faded towards grey.
-  cv::Mat bg;
-  cv::addWeighted(vigil::test::textured_background(kSize), 0.4,
-                  cv::Mat(kSize, CV_8UC3, cv::Scalar(140, 140, 140)), 0.6, 0, bg);
+  // way. The background: far terrain seen through grey haze.
+  const cv::Mat bg = hazy_background(0.4, cv::Scalar(140, 140, 140));
   auto alarms = [&](double input_alpha, double opacity) {
-    DetectorConfig c;
-    c.method = Method::m3;
-    c.variant = Variant::standard;
-    c.overrides["input_alpha"] = input_alpha;
-    auto d = make_detector(c, {});
-    int n = 0;
-    for (int k = 0; k < 60; ++k) {
-      const int radius = 8 + std::max(k - 10, 0) / 2;
-      cv::Mat frame = bg;
-      if (opacity > 0 && k >= 10)
-        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, opacity);
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k, 8.0), k).regions)
-        n += r.alarm && (opacity == 0 || r.bbox.contains(kSource));
-    }
-    return n;
+    PlumeScene scene{bg, 60, opacity};
+    scene.noise_sigma = 8.0;
+    const AlarmCount n = standard_alarms(Method::m3, "input_alpha", input_alpha, scene);
+    return opacity > 0 ? n.on_source : n.anywhere;
   };
   CHECK(alarms(0.5, 0.15) >= 30);  // of the 50 frames with the plume
   CHECK(alarms(0.0, 0.15) <= 10);
