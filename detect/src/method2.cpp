@@ -67,8 +67,10 @@ class Method2 final : public MethodBase {
         cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
                    bin_scale_, bins, 0, 0, cv::INTER_AREA);
     }
+    // Only the adaptive variant's scaled thresholds need the components counted apart.
+    const bool scaled = !threshold_scale().empty();
     persistent_.create(bins);
-    persistent_at_base_.create(bins);
+    if (scaled) persistent_at_base_.create(bins);
     const float a = float(p_.reference_alpha);
     int active_bins = 0;
     for (int v = 0; v < bins.height; ++v)
@@ -85,16 +87,16 @@ class Method2 final : public MethodBase {
           ref = a * ref + (1 - a) * b;
         }
         persistent_(v, u) = active && in.t_s - since >= p_.persistence_s ? 255 : 0;
-        persistent_at_base_(v, u) = persistent_(v, u) && b - ref > p_.blue_rise_grey ? 255 : 0;
+        if (scaled)
+          persistent_at_base_(v, u) = persistent_(v, u) && b - ref > p_.blue_rise_grey ? 255 : 0;
       }
     illumination_ = active_bins > p_.active_fraction_max * bins.area();
     std::vector<Candidate> cells =
         candidates_of(persistent_, int(p_.min_bins), 1, components_scratch_);
     components_ =
-        threshold_scale().empty()
-            ? int(cells.size())
-            : int(candidates_of(persistent_at_base_, int(p_.min_bins), 1, components_scratch_)
-                      .size());
+        scaled ? int(candidates_of(persistent_at_base_, int(p_.min_bins), 1, components_scratch_)
+                         .size())
+               : int(cells.size());
     // Bins back to frame pixels.
     std::vector<Candidate> out;
     for (auto& cell : cells) {
