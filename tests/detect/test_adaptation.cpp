@@ -60,6 +60,36 @@ TEST_CASE("the motion threshold: the same weak motion is found far and not near"
   CHECK(cv::countNonZero(foreground_after_step(size, cv::Mat1f(), 4.0, false)) == size.area());
 }
 
+TEST_CASE("the motion threshold is not lowered next to a skyline or a crest in front of far land",
+          "[detect]") {
+  // Sky in rows 0-9; below it ground 1 km away in columns 0-49 and 10 km away in 50-99.
+  const cv::Size size(100, 40);
+  auto maps = flat_maps(size, 1.0);
+  maps.pixel_class.rowRange(0, 10).setTo(1);
+  maps.distance_m.colRange(0, 50).setTo(1000.0f);
+  maps.distance_m.colRange(50, 100).setTo(10000.0f);
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, {}, true);
+  const cv::Mat1f& scale = p.threshold_scale;
+  CHECK(scale(30, 90) == Approx(0.90));  // far ground, 5 px and more from any edge
+  CHECK(scale(2, 90) == Approx(0.90));   // sky away from the skyline
+  CHECK(scale(8, 90) == Approx(1.00));   // sky 2 px above the skyline
+  CHECK(scale(11, 90) == Approx(1.00));  // ground 2 px below it
+  CHECK(scale(12, 90) == Approx(0.90));  // 3 px below: no longer an edge
+  CHECK(scale(30, 51) == Approx(1.00));  // far ground 2 px beside the near crest
+  CHECK(scale(30, 48) == Approx(1.10));  // the crest itself keeps its +10 %
+  // The same 3-grey step (T at its 3-grey floor) is motion on far ground, not at the skyline.
+  const cv::Mat1b fg = foreground_after_step(size, scale, 3.0, false);
+  CHECK(fg(30, 90) == 255);
+  CHECK(fg(11, 90) == 0);
+  CHECK(fg(30, 51) == 0);
+  // Without the edge rule the skyline is as sensitive as the rest of the far ground.
+  AdaptationParams no_edges;
+  no_edges.edge_radius_px = 0;
+  const ParameterMaps plain = build_parameter_maps(maps, size, {}, no_edges, true);
+  CHECK(plain.threshold_scale(11, 90) == Approx(0.90));
+  CHECK(plain.threshold_scale(30, 51) == Approx(0.90));
+}
+
 TEST_CASE("an exposure step over the whole frame is not motion; the same step in a part is",
           "[detect]") {
   const cv::Mat1f ones(cv::Size(100, 100), 1.0f);

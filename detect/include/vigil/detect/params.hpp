@@ -47,6 +47,17 @@ struct AdaptationParams {
   double blur_max_px = 9.0;
   double blur_sway_amplitude_m = 0.5;
   double blur_reference_quantile = 0.05;
+  // Pixels within edge_radius_px of an edge of the maps (a change of class between sky, ground
+  // and water, or a jump of ground distance by more than edge_distance_ratio) keep the unscaled
+  // threshold where A.5.1 would lower it; raising it near the mast stays (our choice). Such a
+  // pixel mixes two surfaces whose brightness changes apart (a crest against a brightening sky,
+  // a near ridge in front of far haze), and the 3x3 pre-filter and the 1-px sway of the mast
+  // move the edge across it: its changes are not the faint distant motion that the lower
+  // threshold is for. 2 px: the pre-filter's reach plus one pixel of sway; 1.5: a ridge's crest
+  // against the land behind it, not the few-% steps of the ray-cast over a slope. Pooled over
+  // seeds 1-4 (docs/EVALUATION.md): Method 3 adaptive cd 0.535 -> 0.546, fa 0.021 -> 0.016.
+  double edge_radius_px = 2.0;
+  double edge_distance_ratio = 1.5;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
