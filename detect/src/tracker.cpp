@@ -1,7 +1,6 @@
 #include "vigil/detect/tracker.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 namespace vigil::detect {
 
@@ -17,31 +16,34 @@ void Track::record(const Observation& o) {
 }
 
 std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
-  std::vector<std::size_t> order(boxes.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return boxes[a].area() > boxes[b].area(); });
-  std::vector<Track*> out(boxes.size(), nullptr);
-  std::vector<bool> taken(tracks_.size(), false);
   const auto grow = [&](cv::Rect r) {
     return cv::Rect(r.x - margin_px_, r.y - margin_px_, r.width + 2 * margin_px_,
                     r.height + 2 * margin_px_);
   };
-  for (std::size_t i : order) {
-    int best = -1, best_overlap = 0;
+  // Every overlapping (box, track) pair by the intersection over union of the grown boxes, the
+  // best first. Our choice over the raw intersection: a scene-wide band of change that covers a
+  // small plume's box overlaps it by the whole box, as the plume's own next region does, and
+  // would otherwise take its track (and its raised alarm) away from it.
+  struct Pair {
+    double iou;
+    std::size_t box, track;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < boxes.size(); ++i)
     for (std::size_t k = 0; k < tracks_.size(); ++k) {
-      if (taken[k]) continue;
-      const int overlap = (grow(boxes[i]) & grow(tracks_[k]->bbox)).area();
-      if (overlap > best_overlap) {
-        best_overlap = overlap;
-        best = int(k);
-      }
+      const cv::Rect a = grow(boxes[i]), b = grow(tracks_[k]->bbox);
+      const double overlap = (a & b).area();
+      if (overlap > 0) pairs.push_back({overlap / (a.area() + b.area() - overlap), i, k});
     }
-    if (best >= 0) {
-      taken[std::size_t(best)] = true;
-      out[i] = tracks_[std::size_t(best)].get();
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& x, const Pair& y) { return x.iou > y.iou; });
+  std::vector<Track*> out(boxes.size(), nullptr);
+  std::vector<bool> taken(tracks_.size(), false);
+  for (const Pair& p : pairs)
+    if (!out[p.box] && !taken[p.track]) {
+      taken[p.track] = true;
+      out[p.box] = tracks_[p.track].get();
     }
-  }
   for (std::size_t k = 0; k < tracks_.size(); ++k)
     if (!taken[k]) {
       ++tracks_[k]->misses;

@@ -40,8 +40,8 @@ class Tracker {
  public:
   explicit Tracker(int margin_px = 4, int max_misses = 2)
       : margin_px_(margin_px), max_misses_(max_misses) {}
-  // One track per box, one box per track: greatest overlap of the boxes grown by the margin,
-  // largest boxes first; the others start new tracks. Tracks without a box for more than
+  // One track per box, one box per track: the pairs of boxes grown by the margin, greatest
+  // intersection over union first; the others start new tracks. Tracks without a box for more than
   // max_misses frames are forgotten. The pointers stay valid until the next call.
   std::vector<Track*> associate(const std::vector<cv::Rect>& boxes);
 

@@ -1,0 +1,35 @@
+// Frame-to-frame association of candidate regions (vigil/detect/tracker.hpp).
+#include <catch2/catch.hpp>
+
+#include "vigil/detect/tracker.hpp"
+
+using vigil::detect::Track;
+using vigil::detect::Tracker;
+
+TEST_CASE("a region keeps its track from frame to frame; a new one starts its own", "[detect]") {
+  Tracker tracker;
+  const int plume = tracker.associate({cv::Rect(100, 100, 10, 20)})[0]->id;
+  const std::vector<Track*> next = tracker.associate({cv::Rect(300, 50, 8, 8), {101, 98, 12, 22}});
+  CHECK(next[1]->id == plume);
+  CHECK(next[0]->id != plume);
+  // Gone for more than max_misses (2) frames, the track is forgotten.
+  for (int k = 0; k < 3; ++k)
+    tracker.associate({});
+  CHECK(tracker.associate({cv::Rect(101, 98, 12, 22)})[0]->id != plume);
+}
+
+TEST_CASE("a band of change over a small plume does not take the plume's track", "[detect]") {
+  Tracker tracker;
+  Track* plume = tracker.associate({cv::Rect(300, 340, 30, 10)})[0];
+  plume->alarmed = true;
+  const int plume_id = plume->id;
+  // Next frame: the plume's own region, and a frame-wide band (an illumination change on the
+  // horizon) that covers it whole. By raw overlap both tie at the plume's grown box, and the
+  // larger band would be served first.
+  const std::vector<Track*> next =
+      tracker.associate({cv::Rect(0, 320, 1200, 150), cv::Rect(302, 339, 31, 11)});
+  CHECK(next[1]->id == plume_id);
+  CHECK(next[1]->alarmed);
+  CHECK(next[0]->id != plume_id);
+  CHECK_FALSE(next[0]->alarmed);
+}
