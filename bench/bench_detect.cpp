@@ -131,8 +131,8 @@ int main() {
     std::printf("baseline MOG2+contours: %.2f ms/frame, %.1f MB (%zu boxes)\n", f.ms_per_frame,
                 f.heap_mb, boxes);
   }
-  std::printf("%-6s %-9s %10s %12s %12s %9s %8s\n", "method", "variant", "ms/frame", "vs MOG2",
-              "vs standard", "heap MB", "alarms");
+  std::printf("%-6s %-9s %10s %12s %12s %9s %8s %9s\n", "method", "variant", "ms/frame", "vs MOG2",
+              "vs standard", "heap MB", "alarms", "setup ms");
   for (auto method : {detect::Method::m1, detect::Method::m2, detect::Method::m3}) {
     double standard_ms = 0;
     for (auto variant : {detect::Variant::standard, detect::Variant::adaptive}) {
@@ -140,7 +140,9 @@ int main() {
       config.method = method;
       config.variant = variant;
       std::size_t heap0 = heap_in_use();
+      const auto setup_t0 = bench::Clock::now();
       auto detector = detect::make_detector(config, maps);  // maps prepared once per preset
+      const double setup_ms = 1e3 * bench::seconds_since(setup_t0);
       const double setup_mb = double(heap_in_use() - heap0) / 1e6;
       std::size_t alarms = 0;
       const Figures f = measure(frames, warmup, [&](const cv::Mat& frame, int k) {
@@ -148,9 +150,10 @@ int main() {
           alarms += r.alarm;
       });
       if (variant == detect::Variant::standard) standard_ms = f.ms_per_frame;
-      std::printf("%-6s %-9s %10.2f %11.2fx %11.1f%% %9.1f %8zu\n", detect::to_string(method),
+      std::printf("%-6s %-9s %10.2f %11.2fx %11.1f%% %9.1f %8zu %9.1f\n", detect::to_string(method),
                   detect::to_string(variant), f.ms_per_frame, f.ms_per_frame / mog2_ms,
-                  100.0 * (f.ms_per_frame / standard_ms - 1.0), setup_mb + f.heap_mb, alarms);
+                  100.0 * (f.ms_per_frame / standard_ms - 1.0), setup_mb + f.heap_mb, alarms,
+                  setup_ms);
     }
   }
   return 0;
