@@ -132,6 +132,7 @@ class Method2 final : public MethodBase {
 
   int confirm_frames() const override { return 1; }   // persistence is the confirmation
   bool needs_luma() const override { return false; }  // the blue channel only
+  double outline_cell_px() const override { return bin_; }
 
   Method2Params p_;
   int bin_;

@@ -131,7 +131,15 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // plume's body (its base and edges stay), while the smoke itself does not shrink below
     // 30 m^2 or stop being over burnable ground. Pooled over four suite seeds, when added:
     // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION.md).
-    const bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
+    bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
+    if (on.growth && track.alarmed && measured &&
+        track.unchanged_s() >= longest_still_s(r.distance_median_m, maps_.focal_length_px,
+                                               outline_cell_px(), params)) {
+      // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
+      // held still for longer than smoke can is a patch of lasting change; the alarm goes.
+      passed = false;
+      track.alarmed = false;
+    }
     track.passes = passed ? track.passes + 1 : 0;
     track.fails = passed ? 0 : track.fails + 1;
     if (track.fails >= kReleaseFrames) track.alarmed = false;

@@ -62,6 +62,8 @@ class MethodBase : public Detector {
   // Which planes the method reads (FrameInput leaves the others empty).
   virtual bool needs_luma() const { return true; }
   virtual bool needs_chroma() const { return false; }
+  // The size of the method's cells, px: how far a region's outline moves in one step.
+  virtual double outline_cell_px() const { return 1; }
 
   bool adaptive() const { return adaptive_; }
   const SceneMaps& maps() const { return maps_; }

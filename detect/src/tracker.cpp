@@ -15,6 +15,17 @@ void Track::record(const Observation& o) {
   if (history.size() > kHistory) history.pop_front();
 }
 
+double Track::unchanged_s() const {
+  if (history.empty()) return 0;
+  const Observation& now = history.back();
+  double since_s = now.t_s;
+  for (auto it = history.rbegin(); it != history.rend(); ++it) {
+    if (it->pixel_count != now.pixel_count || it->bbox != now.bbox) break;
+    since_s = it->t_s;
+  }
+  return now.t_s - since_s;
+}
+
 std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
   const auto grow = [&](cv::Rect r) {
     return cv::Rect(r.x - margin_px_, r.y - margin_px_, r.width + 2 * margin_px_,

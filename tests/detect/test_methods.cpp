@@ -226,6 +226,39 @@ TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no al
   CHECK(run_patch(0) > 0);  // the rule off: the same patch passes the dynamics once grown
 }
 
+TEST_CASE("adaptive variants: a region that holds still longer than smoke can loses its alarm",
+          "[detect][adaptive]") {
+  // The patch above, 1 km away through a 1000-px lens (1 m per pixel): smoke at 0.5 m/s moves
+  // its outline by 2 px within 4 s. With the frozen-region rule off, the dynamics raise the
+  // alarm once the patch has grown; then it holds still to the pixel from frame 16 on.
+  const auto late_alarms = [](double focal_length_px) {
+    auto maps = flat_maps(kSize, 2.0, 0.6, 1000, 1000);
+    maps.focal_length_px = focal_length_px;
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::adaptive;
+    c.overrides["frozen_steps"] = 0;
+    auto d = make_detector(c, maps);
+    const cv::Mat bg = vigil::test::textured_background(kSize);
+    int first_alarm = -1, late = 0;
+    for (int k = 0; k < 50; ++k) {
+      cv::Mat frame = bg.clone();
+      const int grown = std::clamp(k - 10, 0, 6);
+      if (k >= 10)
+        frame(cv::Rect(150, kBaseRow - 6 - grown, 14 + grown, 6 + grown))
+            .setTo(cv::Scalar(175, 180, 180));
+      for (const auto& r : d->process(frame, k).regions) {
+        if (r.alarm && first_alarm < 0) first_alarm = k;
+        late += r.alarm && k >= 30;
+      }
+    }
+    CHECK(first_alarm >= 10);
+    return late;
+  };
+  CHECK(late_alarms(1000) == 0);
+  CHECK(late_alarms(0) >= 15);  // without a focal length the rule cannot judge: the alarm stays
+}
+
 TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect][m3]") {
   // Grows from frame 10 to 30 (radius 8 to 18 px, base on row 160), then stays that size,
   // its opacity wavering as smoke's does, for 40 s: the dynamics raised the alarm, the

@@ -57,5 +57,9 @@ AreaPair comparable_areas(int pixels_now, double min_coverage_now_m2, int pixels
 bool passes_min_area(const Region& region);
 bool passes_growth(double area_now_m2, double area_before_m2, double dt_s);
 bool passes_fri(const Region& region, const AdaptationParams& params);
+// How long smoke at distance_m can keep its region's outline unchanged, s
+// (AdaptationParams::smoke_speed_min_m_s); infinite without a focal length or a distance.
+double longest_still_s(double distance_m, double focal_length_px, double cell_px,
+                       const AdaptationParams& params);
 
 }  // namespace vigil::detect

@@ -61,6 +61,16 @@ struct AdaptationParams {
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
+  // With the growth rule, its lower side (our choice): smoke rising or drifting at
+  // smoke_speed_min_m_s or more moves its region's outline by still_outline_cells of the
+  // method's cells (pixels; Method 2's bins) within cells x cell size x D / f / speed seconds, D
+  // the region's median distance and f the focal length. A raised alarm whose region has kept
+  // its box and pixel count that long is released: it is a patch of lasting change, not smoke
+  // (the paper's interval mu +- 6 sigma admits no growth at all). 0.5 m/s: a plume's slowest
+  // rise in the suite (docs/SIMULATOR.md), below the 1-3 m/s of a light breeze; a 4.6-km patch is
+  // released after 13 s, a 12-km plume after 34 s. Without a focal length in the maps, no release.
+  double still_outline_cells = 2.0;
+  double smoke_speed_min_m_s = 0.5;
   // A region is kept when its foot FRI is at least this; fri_class() fifths, so 0.2 is the start
   // of "low": only (nearly) risk-free ground such as water and bare rock is rejected (our choice:
   // the paper gives no value; "moderate" would silence whole wet days).
