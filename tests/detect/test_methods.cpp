@@ -105,6 +105,17 @@ AlarmCount standard_alarms(Method method, const std::string& parameter, double v
   return n;
 }
 
+// The edge of a lasting change (left by a passing shadow): a crisp, noise-free patch that appears
+// at frame 10, grows for 6 s and then stays exactly as it is.
+cv::Mat still_patch_frame(const cv::Mat& bg, int k) {
+  cv::Mat frame = bg.clone();
+  const int grown = std::clamp(k - 10, 0, 6);
+  if (k >= 10)
+    frame(cv::Rect(150, kBaseRow - 6 - grown, 14 + grown, 6 + grown))
+        .setTo(cv::Scalar(175, 180, 180));
+  return frame;
+}
+
 }  // namespace
 
 TEST_CASE("Method 1 finds a slowly growing translucent plume and nothing in a static scene",
@@ -201,8 +212,7 @@ TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow doe
 
 TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no alarm",
           "[detect][m3]") {
-  // The edge of a lasting change (left by a passing shadow): crisp, noise-free, it grows for
-  // 6 s and then stays exactly as it is. Smoke never holds still to the pixel.
+  // still_patch_frame: smoke never holds still to the pixel.
   const auto run_patch = [](double frozen_steps) {
     DetectorConfig c;
     c.method = Method::m3;
@@ -212,11 +222,7 @@ TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no al
     const cv::Mat bg = vigil::test::textured_background(kSize);
     int alarms = 0;
     for (int k = 0; k < 40; ++k) {
-      cv::Mat frame = bg.clone();
-      const int grown = std::clamp(k - 10, 0, 6);
-      if (k >= 10)
-        frame(cv::Rect(150, kBaseRow - 6 - grown, 14 + grown, 6 + grown))
-            .setTo(cv::Scalar(175, 180, 180));
+      const cv::Mat frame = still_patch_frame(bg, k);
       for (const auto& r : d->process(frame, k).regions)
         alarms += r.alarm;
     }
@@ -242,11 +248,7 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
     const cv::Mat bg = vigil::test::textured_background(kSize);
     int first_alarm = -1, late = 0;
     for (int k = 0; k < 50; ++k) {
-      cv::Mat frame = bg.clone();
-      const int grown = std::clamp(k - 10, 0, 6);
-      if (k >= 10)
-        frame(cv::Rect(150, kBaseRow - 6 - grown, 14 + grown, 6 + grown))
-            .setTo(cv::Scalar(175, 180, 180));
+      const cv::Mat frame = still_patch_frame(bg, k);
       for (const auto& r : d->process(frame, k).regions) {
         if (r.alarm && first_alarm < 0) first_alarm = k;
         late += r.alarm && k >= 30;
