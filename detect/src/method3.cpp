@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <stdexcept>
 #include <string>
 
@@ -184,19 +183,14 @@ class Method3 final : public MethodBase {
     return double(match) / std::max(c.pixel_count, 1);
   }
 
-  bool frozen(const std::deque<Observation>& h) const {
-    const std::size_t steps = std::size_t(std::max(0.0, p_.frozen_steps));
-    if (steps < 2 || h.size() < steps) return false;
-    const Observation& now = h.back();
-    for (std::size_t k = h.size() - steps; k + 1 < h.size(); ++k)
-      if (h[k].pixel_count != now.pixel_count || h[k].bbox != now.bbox) return false;
-    return true;
+  bool frozen(const Track& track) const {
+    return p_.frozen_steps >= 2 && track.still_run().observations >= p_.frozen_steps;
   }
 
   bool dynamics(const Track& track) const {
     const auto& h = track.history;  // this frame's observation is recorded after judging
     const std::size_t steps = std::size_t(p_.dynamics_steps);
-    if (h.size() < steps || frozen(h)) return false;
+    if (h.size() < steps || frozen(track)) return false;
     int growing = 0;
     for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k)
       growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;

@@ -133,8 +133,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION.md).
     bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
     if (on.growth && track.alarmed && measured &&
-        track.unchanged_s() >= longest_still_s(r.distance_median_m, maps_.focal_length_px,
-                                               outline_cell_px(), params)) {
+        track.still_run().span_s >= longest_still_s(r.distance_median_m, maps_.focal_length_px,
+                                                    outline_cell_px(), params)) {
       // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
       // held still for longer than smoke can is a patch of lasting change; the alarm goes.
       passed = false;

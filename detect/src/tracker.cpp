@@ -15,15 +15,16 @@ void Track::record(const Observation& o) {
   if (history.size() > kHistory) history.pop_front();
 }
 
-double Track::unchanged_s() const {
-  if (history.empty()) return 0;
+Track::StillRun Track::still_run() const {
+  StillRun run;
+  if (history.empty()) return run;
   const Observation& now = history.back();
-  double since_s = now.t_s;
   for (auto it = history.rbegin(); it != history.rend(); ++it) {
     if (it->pixel_count != now.pixel_count || it->bbox != now.bbox) break;
-    since_s = it->t_s;
+    ++run.observations;
+    run.span_s = now.t_s - it->t_s;
   }
-  return now.t_s - since_s;
+  return run;
 }
 
 std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {

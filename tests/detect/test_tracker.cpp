@@ -36,14 +36,17 @@ TEST_CASE("a band of change over a small plume does not take the plume's track",
 
 TEST_CASE("a track knows for how long its region has kept its box and pixel count", "[detect]") {
   Track track;
-  CHECK(track.unchanged_s() == 0);
+  CHECK(track.still_run().observations == 0);
   const cv::Rect box(187, 431, 6, 7);
   track.record({0.0, 7, 9.3, 434, cv::Rect(187, 434, 6, 4)});
   track.record({1.0, 10, 9.3, 434, box});
-  CHECK(track.unchanged_s() == 0);
+  CHECK(track.still_run().observations == 1);
+  CHECK(track.still_run().span_s == 0);
   for (int t = 2; t <= 14; ++t)
     track.record({double(t), 10, 9.3, 434, box});
-  CHECK(track.unchanged_s() == Approx(13.0));  // seconds 1 to 14
-  track.record({15.0, 11, 9.3, 434, box});     // one pixel more: it moves again
-  CHECK(track.unchanged_s() == 0);
+  CHECK(track.still_run().observations == 14);
+  CHECK(track.still_run().span_s == Approx(13.0));  // seconds 1 to 14
+  track.record({15.0, 11, 9.3, 434, box});          // one pixel more: it moves again
+  CHECK(track.still_run().observations == 1);
+  CHECK(track.still_run().span_s == 0);
 }

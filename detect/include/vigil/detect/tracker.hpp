@@ -34,9 +34,13 @@ struct Track {
   // The newest observation at least window_s older than t_s; nullptr when there is none.
   const Observation* before(double t_s, double window_s) const;
   void record(const Observation& o);
-  // For how long, s, the newest observation's box and pixel count have not changed: the span
-  // back to the oldest of the unbroken run of observations equal to it (0 with one or none).
-  double unchanged_s() const;
+  // The unbroken run of newest observations with the newest one's box and pixel count: how many
+  // (0 without history), and the seconds from the run's first to the newest (0 with one).
+  struct StillRun {
+    int observations = 0;
+    double span_s = 0;
+  };
+  StillRun still_run() const;
 };
 
 class Tracker {
