@@ -10,7 +10,10 @@ function(vigil_test name)
   target_link_libraries(${name} PRIVATE vigil_catch_main)
   target_compile_definitions(${name} PRIVATE VIGIL_BINARY="$<TARGET_FILE:vigil>")
   # A test that cannot run here (data absent) says "SKIPPED:" and is reported as skipped.
-  catch_discover_tests(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  # --warn NoTests: a name that matches no test case fails instead of passing empty (CMake splits
+  # a test name at ";", and the halves match nothing).
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endfunction()
 
 vigil_test(test_maps

@@ -105,7 +105,7 @@ TEST_CASE("how long smoke can hold still grows with its distance and the method'
   CHECK(std::isinf(longest_still_s(0, 1423, 1, params)));
 }
 
-TEST_CASE("an exposure step over the whole frame is not motion; the same step in a part is",
+TEST_CASE("an exposure step over the whole frame is not motion, the same step in a part is",
           "[detect]") {
   const cv::Mat1f ones(cv::Size(100, 100), 1.0f);
   CHECK(cv::countNonZero(foreground_after_step(ones.size(), ones, 20.0, true)) == 0);
@@ -270,7 +270,7 @@ TEST_CASE("wavelet energy falls under a translucent overlay, vanishes under an o
   CHECK(wavelet_blocks(roi, {}) == 32 * 32);
 }
 
-TEST_CASE("chroma saturation falls under grey smoke; convexity tells a disc from a ring",
+TEST_CASE("chroma saturation falls under grey smoke, convexity tells a disc from a ring",
           "[detect]") {
   const cv::Mat bg = vigil::test::textured_background({64, 64});
   const cv::Mat smoky = vigil::test::with_plume(bg, {32, 32}, 20, 0.6);

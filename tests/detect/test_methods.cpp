@@ -285,7 +285,7 @@ TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect
   CHECK(late_alarm_frames >= 20);  // of the 25 frames from 45 s on, 15 s after growth stopped
 }
 
-TEST_CASE("Method 2: persistence delays the alarm; many components are no alarm", "[detect][m2]") {
+TEST_CASE("Method 2: persistence delays the alarm, many components are no alarm", "[detect][m2]") {
   auto d = make(Method::m2, Variant::standard);
   const Outcome o = run(*d, 40, 0.5);
   CHECK(o.alarm_on_plume);

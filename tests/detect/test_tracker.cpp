@@ -6,7 +6,7 @@
 using vigil::detect::Track;
 using vigil::detect::Tracker;
 
-TEST_CASE("a region keeps its track from frame to frame; a new one starts its own", "[detect]") {
+TEST_CASE("a region keeps its track from frame to frame, a new one starts its own", "[detect]") {
   Tracker tracker;
   const int plume = tracker.associate({cv::Rect(100, 100, 10, 20)})[0]->id;
   const std::vector<Track*> next = tracker.associate({cv::Rect(300, 50, 8, 8), {101, 98, 12, 22}});

@@ -31,7 +31,7 @@ std::string error_of(const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("a layers file names its layers; the others weigh nothing", "[risk_layers]") {
+TEST_CASE("a layers file names its layers, the others weigh nothing", "[risk_layers]") {
   const auto c = parse_risk_layers_text(kLayers, "/site/layers.toml");
   CHECK(c.layers.fuel_raster.value() == "/site/fuel.tif");  // relative to the file
   CHECK(c.layers.roads.value() == "/data/roads.gpkg");

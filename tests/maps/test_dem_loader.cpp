@@ -52,7 +52,7 @@ TEST_CASE("a UTM DEM is resampled into the local frame exactly where it is linea
   CHECK(checked > 50);
 }
 
-TEST_CASE("tiles are mosaicked in the order given; no-data is explicit", "[dem]") {
+TEST_CASE("tiles are mosaicked in the order given, no-data is explicit", "[dem]") {
   TempDir dir;
   // Geographic tiles: west of 15 E at 100 m, east at 200 m; a third tile overlapping the west
   // one at 300 m comes last and must not win; a hole of no-data in the east tile.

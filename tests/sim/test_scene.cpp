@@ -122,7 +122,7 @@ TEST_CASE("a distractor-only scene has no smoke pixel", "[sim]") {
   CHECK(cv::sum(diff)[0] > 1000.0);
 }
 
-TEST_CASE("same seed, same bytes; another seed, other bytes", "[sim]") {
+TEST_CASE("same seed, same bytes, another seed, other bytes", "[sim]") {
   const auto& fx = fixture();
   sim::SceneSpec spec;
   spec.plumes = {plume_at(2000)};

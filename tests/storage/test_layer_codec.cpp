@@ -44,7 +44,7 @@ TEST_CASE("8-bit classes round-trip exactly", "[codec]") {
   CHECK(out.height_px == kH);
 }
 
-TEST_CASE("linear quantisation stays within half a step; NaN survives", "[codec]") {
+TEST_CASE("linear quantisation stays within half a step, NaN survives", "[codec]") {
   const auto elevation = smooth_field<float>(1500.0, 300.0, true);
   const Layer out =
       decode_layer("e", encode_layer({"e", kW, kH, elevation, Encoding::linear_step(0.01)}));

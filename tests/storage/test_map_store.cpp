@@ -90,7 +90,7 @@ TEST_CASE("a preset's layers round-trip through a SQLite file", "[map_store]") {
   CHECK(store.site("pfaender")->mast_height_m == 12);
 }
 
-TEST_CASE("new versions replace old ones; old ones are pruned", "[map_store]") {
+TEST_CASE("new versions replace old ones, old ones are pruned", "[map_store]") {
   vigil::test::TempDir dir;
   auto store = MapStore::open(dir.file("maps.db"));
   WriteOptions o = options();
@@ -172,7 +172,7 @@ TEST_CASE("a file that is not a map store is refused", "[map_store]") {
                     Catch::Contains("not a Vigil map store"));
 }
 
-TEST_CASE("reading into a map cache reuses its buffers; a corrupt set leaves it empty",
+TEST_CASE("reading into a map cache reuses its buffers, a corrupt set leaves it empty",
           "[map_store]") {
   vigil::test::TempDir dir;
   auto store = MapStore::open(dir.file("maps.db"));
