@@ -52,21 +52,30 @@ double foot_fri(const SceneMaps& maps, const Region& region) {
   return highest;
 }
 
+// log(D) per pixel, sky (no ground point) at d_max_m: what A.5.1's g and the edges are read from.
+cv::Mat1f log_distance_plane(const SceneMaps& maps, cv::Size frame_size, double d_max_m) {
+  cv::Mat1f log_distance(frame_size);
+  for (int v = 0; v < frame_size.height; ++v)
+    for (int u = 0; u < frame_size.width; ++u) {
+      const double d = has_ground(maps.pixel_class(v, u)) ? double(maps.distance_m(v, u)) : d_max_m;
+      log_distance(v, u) = float(std::log(std::max(d, 1.0)));
+    }
+  return log_distance;
+}
+
 // The pixels within radius_px of an edge of the maps: a change of class (sky, ground, water) or
-// a jump of ground distance by more than distance_ratio; sky counts as d_max_m.
-cv::Mat1b map_edges(const SceneMaps& maps, cv::Size frame_size, double d_max_m, double radius_px,
+// a jump of ground distance by more than distance_ratio.
+cv::Mat1b map_edges(const SceneMaps& maps, const cv::Mat1f& log_distance, double radius_px,
                     double distance_ratio) {
+  const cv::Size frame_size = log_distance.size();
   cv::Mat1b edges(frame_size, std::uint8_t(0));
   const int radius = int(std::round(radius_px));
   if (radius <= 0) return edges;
   cv::Mat1b surface(frame_size);
-  cv::Mat1f log_distance(frame_size);
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
       const std::uint8_t c = maps.pixel_class(v, u);
       surface(v, u) = c == kWater ? 2 : has_ground(c) ? 0 : 1;
-      const double d = has_ground(c) ? double(maps.distance_m(v, u)) : d_max_m;
-      log_distance(v, u) = float(std::log(std::max(d, 1.0)));
     }
   // Max minus min over the window, by a dilation and an erosion.
   const cv::Mat window =
@@ -146,9 +155,11 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   // the log mapping as the alternative).
   const double log_min = std::log(std::max(d_min, 1.0));
   const double log_span = std::max(std::log(std::max(d_max, 1.0)) - log_min, 1e-6);
+  const cv::Mat1f log_distance =
+      switches.motion_threshold ? log_distance_plane(maps, frame_size, d_max) : cv::Mat1f();
   const cv::Mat1b edges =
       switches.motion_threshold
-          ? map_edges(maps, frame_size, d_max, params.edge_radius_px, params.edge_distance_ratio)
+          ? map_edges(maps, log_distance, params.edge_radius_px, params.edge_distance_ratio)
           : cv::Mat1b();
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
@@ -158,8 +169,7 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
         // A.5.1: g = +1 at the nearest ground (threshold +10 %, less sensitive), -1 at the
         // farthest and in the sky (-10 %, distant movement is small); near an edge of the maps
         // not below 0 (AdaptationParams::edge_radius_px).
-        double g =
-            std::clamp(1.0 - 2.0 * (std::log(std::max(d, 1.0)) - log_min) / log_span, -1.0, 1.0);
+        double g = std::clamp(1.0 - 2.0 * (log_distance(v, u) - log_min) / log_span, -1.0, 1.0);
         if (edges(v, u)) g = std::max(g, 0.0);
         out.threshold_scale(v, u) = float(1.0 + paper::kThresholdScaleMax * g);
       }
