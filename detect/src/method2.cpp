@@ -24,11 +24,13 @@ struct Method2Params {
   double persistence_s = 5;  // a bin must stay active this long (A.2: P = 5 s)
   // Growth between an evaluation and the one growth_window_s earlier: 0 <= dA <= 50 % + 2 bins.
   double growth_window_s = 5, growth_fraction_max = 0.5, growth_bins_extra = 2;
-  // Real incipient smoke is a few compact blobs. Our choice: the components are counted among the
-  // persistent bins that also rise above the base threshold (blue_rise_grey unscaled). The limit
-  // tells a scene-wide change from smoke; the adaptive variant's lowered far thresholds (§5,
-  // -10 %) must not add components to it. Counted at the scaled thresholds, a far horizon band's
-  // extra active bins pushed the count over the limit and hid near plumes (docs/EVALUATION.md).
+  // Real incipient smoke is a few compact blobs. The limit tells a scene-wide change from smoke.
+  // Our choice: the adaptive variant judges it, and the illumination test below, on bins kept at
+  // the base threshold (blue_rise_grey unscaled) with their own reference, as the standard
+  // variant keeps them. The lowered far thresholds (§5, -10 %) add candidates, not components:
+  // counted at the scaled thresholds, or among scaled-persistent bins whose reference those
+  // thresholds had held back, a far horizon band's extra bins pushed the count over the limit
+  // and hid near plumes (docs/EVALUATION.md).
   double components_max = 3;
   double active_fraction_max = 0.2;  // more than 20 % of the image active: illumination
   double min_bins = 2;
@@ -46,6 +48,45 @@ struct Method2Params {
   }
 };
 
+// Per bin: the reference (A.2) and since when the bin has been active, at one threshold map.
+struct BinState {
+  cv::Mat1f reference, active_since;
+  cv::Mat1b persistent;
+  int active_bins = 0;
+
+  // One evaluation: a bin is active when its blue mean rises above the reference by
+  // rise_grey x scale; inactive bins update the reference; active ones persist after
+  // persistence_s.
+  void update(const cv::Mat1b& binned, const cv::Mat1f& scale, double rise_grey, float alpha,
+              double persistence_s, double t_s) {
+    if (reference.empty()) {
+      binned.convertTo(reference, CV_32F);
+      active_since = cv::Mat1f(binned.size(), NAN);
+    }
+    persistent.create(binned.size());
+    active_bins = 0;
+    for (int v = 0; v < binned.rows; ++v) {
+      const std::uint8_t* blue = binned.ptr<std::uint8_t>(v);
+      const float* s = scale.ptr<float>(v);
+      float* ref = reference.ptr<float>(v);
+      float* since = active_since.ptr<float>(v);
+      std::uint8_t* out = persistent.ptr<std::uint8_t>(v);
+      for (int u = 0; u < binned.cols; ++u) {
+        const float b = blue[u];
+        const bool active = b - ref[u] > rise_grey * s[u];
+        if (active) {
+          ++active_bins;
+          if (std::isnan(since[u])) since[u] = float(t_s);
+        } else {
+          since[u] = NAN;
+          ref[u] = alpha * ref[u] + (1 - alpha) * b;
+        }
+        out[u] = active && t_s - since[u] >= persistence_s ? 255 : 0;
+      }
+    }
+  }
+};
+
 class Method2 final : public MethodBase {
  public:
   Method2(const DetectorConfig& config, const SceneMaps& maps, const Method2Params& p)
@@ -57,46 +98,28 @@ class Method2 final : public MethodBase {
     cv::extractChannel(in.bgr, blue_, 0);
     cv::resize(blue_(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)), binned_, bins, 0, 0,
                cv::INTER_AREA);
-    if (reference_.empty()) {
-      binned_.convertTo(reference_, CV_32F);
-      active_since_ = cv::Mat1f(bins, NAN);
+    // Only the adaptive variant's scaled thresholds need the base state kept apart.
+    const bool scaled = !threshold_scale().empty();
+    if (unit_scale_.empty()) {
+      unit_scale_ = cv::Mat1f(bins, 1.0f);
       // The motion threshold's per-pixel scale (§5), averaged over each bin, computed once.
-      if (threshold_scale().empty())
-        bin_scale_ = cv::Mat1f(bins, 1.0f);
-      else
+      if (scaled)
         cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
                    bin_scale_, bins, 0, 0, cv::INTER_AREA);
     }
-    // Only the adaptive variant's scaled thresholds need the components counted apart.
-    const bool scaled = !threshold_scale().empty();
-    persistent_.create(bins);
-    if (scaled) persistent_at_base_.create(bins);
     const float a = float(p_.reference_alpha);
-    int active_bins = 0;
-    for (int v = 0; v < bins.height; ++v)
-      for (int u = 0; u < bins.width; ++u) {
-        const float b = binned_(v, u);
-        float& ref = reference_(v, u);
-        const bool active = b - ref > p_.blue_rise_grey * bin_scale_(v, u);
-        float& since = active_since_(v, u);
-        if (active) {
-          ++active_bins;
-          if (std::isnan(since)) since = float(in.t_s);
-        } else {
-          since = NAN;
-          ref = a * ref + (1 - a) * b;
-        }
-        persistent_(v, u) = active && in.t_s - since >= p_.persistence_s ? 255 : 0;
-        if (scaled)
-          persistent_at_base_(v, u) = persistent_(v, u) && b - ref > p_.blue_rise_grey ? 255 : 0;
-      }
-    illumination_ = active_bins > p_.active_fraction_max * bins.area();
+    at_scale_.update(binned_, scaled ? bin_scale_ : unit_scale_, p_.blue_rise_grey, a,
+                     p_.persistence_s, in.t_s);
+    if (scaled)
+      at_base_.update(binned_, unit_scale_, p_.blue_rise_grey, a, p_.persistence_s, in.t_s);
+    const BinState& base = scaled ? at_base_ : at_scale_;
+    illumination_ = base.active_bins > p_.active_fraction_max * bins.area();
     std::vector<Candidate> cells =
-        candidates_of(persistent_, int(p_.min_bins), 1, components_scratch_);
+        candidates_of(at_scale_.persistent, int(p_.min_bins), 1, components_scratch_);
     components_ =
-        scaled ? int(candidates_of(persistent_at_base_, int(p_.min_bins), 1, components_scratch_)
-                         .size())
-               : int(cells.size());
+        scaled
+            ? int(candidates_of(base.persistent, int(p_.min_bins), 1, components_scratch_).size())
+            : int(cells.size());
     // Bins back to frame pixels.
     std::vector<Candidate> out;
     for (auto& cell : cells) {
@@ -136,9 +159,10 @@ class Method2 final : public MethodBase {
 
   Method2Params p_;
   int bin_;
-  cv::Mat1b blue_, binned_, persistent_, persistent_at_base_;
+  cv::Mat1b blue_, binned_;
+  BinState at_scale_, at_base_;  // at the (scaled) thresholds; at the base one (adaptive only)
   ComponentScratch components_scratch_;
-  cv::Mat1f reference_, active_since_, bin_scale_;
+  cv::Mat1f unit_scale_, bin_scale_;
   bool illumination_ = false;
   int components_ = 0;
 };

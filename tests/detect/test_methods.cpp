@@ -431,13 +431,19 @@ TEST_CASE("bad input: no maps for adaptive, wrong frames, bad maps, unknown para
 
 TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no component",
           "[detect][m2][adaptive]") {
-  // Four static far patches (right edge, threshold 6 x 0.91 grey) whose blue rises by exactly
-  // 6 grey: active at the adaptive far threshold, not at the base one (6 > 6 is false). A near
-  // plume (left) must still alarm: five components at the scaled thresholds would veto it. With
-  // a 7-grey rise the patches count at the base threshold too, and the limit holds.
+  // Four far patches (right edge, threshold 6 x 0.91 grey) whose blue rises from frame 5 on. A
+  // near plume (left) must still alarm: five components would veto it (limit 3).
+  //  - A step of exactly 6 grey: active at the adaptive far threshold, not at the base one
+  //    (6 > 6 is false).
+  //  - The same step, then a ramp of +1 grey every 4 frames. At the far threshold the patches
+  //    stay active, so their reference is held at the old level and they soon rise more than 6
+  //    grey above it. At the base threshold the reference follows the ramp (the gap stays below
+  //    6), as it does in the standard variant: the component count must see that, not a
+  //    reference the lowered thresholds held back.
+  //  - A step of 7 grey: the patches count at the base threshold too, and the limit holds.
   const cv::Mat bg = vigil::test::textured_background(kSize);
   const cv::Point source(60, 145);
-  auto plume_alarms = [&](int patch_rise_grey) {
+  auto plume_alarms = [&](auto patch_rise_grey) {
     auto d = make(Method::m2, Variant::adaptive, flat_maps(kSize, 2.0));
     int alarms = 0;
     for (int k = 0; k < 40; ++k) {
@@ -445,7 +451,7 @@ TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no co
       if (k >= 5)
         for (int p = 0; p < 4; ++p) {
           cv::Mat patch = frame(cv::Rect(288, 20 + 40 * p, 12, 8));
-          cv::add(patch, cv::Scalar(patch_rise_grey, 0, 0), patch);
+          cv::add(patch, cv::Scalar(patch_rise_grey(k), 0, 0), patch);
         }
       const int radius = 8 + std::max(k - 10, 0) / 2;
       if (k >= 10)
@@ -455,8 +461,9 @@ TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no co
     }
     return alarms;
   };
-  CHECK(plume_alarms(6) >= 15);
-  CHECK(plume_alarms(7) == 0);
+  CHECK(plume_alarms([](int) { return 6; }) >= 15);
+  CHECK(plume_alarms([](int k) { return 6 + (k - 5) / 4; }) >= 15);
+  CHECK(plume_alarms([](int) { return 7; }) == 0);
 }
 
 TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw frames hide in noise",
