@@ -14,3 +14,7 @@ add_library(vigil_detect
   src/methods.cpp)
 target_include_directories(vigil_detect PUBLIC include)
 target_link_libraries(vigil_detect PUBLIC opencv_core PRIVATE opencv_imgproc)
+# Nothing here reads floating-point exception flags, so the compiler may evaluate both sides of a
+# select: per-pixel loops with conditions (Method 2's bins) then vectorise. Results are unchanged:
+# unlike -ffast-math this permits no reassociation and keeps NaN and infinity semantics.
+target_compile_options(vigil_detect PRIVATE -fno-trapping-math)

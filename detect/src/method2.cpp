@@ -48,42 +48,47 @@ struct Method2Params {
   }
 };
 
-// Per bin: the reference (A.2) and since when the bin has been active, at one threshold map.
+// Per bin: the reference (A.2), since when the bin has been active, at one threshold map.
 struct BinState {
-  cv::Mat1f reference, active_since;
+  cv::Mat1f threshold_grey;  // per bin: the blue rise that makes it active, computed once
+  cv::Mat1f reference, active_since_s;
   cv::Mat1b persistent;
   int active_bins = 0;
 
-  // One evaluation: a bin is active when its blue mean rises above the reference by
-  // rise_grey x scale; inactive bins update the reference; active ones persist after
-  // persistence_s.
-  void update(const cv::Mat1b& binned, const cv::Mat1f& scale, double rise_grey, float alpha,
-              double persistence_s, double t_s) {
+  // One evaluation at elapsed_s since the first: a bin is active when its blue mean rises above
+  // the reference by its threshold; inactive bins update the reference; active ones persist
+  // after persistence_s. Times are kept relative to the first frame so that float holds them to
+  // the millisecond for days (a Unix time in float is only good to 2 minutes).
+  void update(const cv::Mat1b& binned, float alpha, float persistence_s, float elapsed_s) {
     if (reference.empty()) {
       binned.convertTo(reference, CV_32F);
-      active_since = cv::Mat1f(binned.size(), NAN);
+      active_since_s = cv::Mat1f(binned.size(), INFINITY);  // inactive
     }
     persistent.create(binned.size());
-    active_bins = 0;
+    // Locals: the stores through uint8_t pointers could alias members, and stop vectorisation.
+    const int cols = binned.cols;
+    int active = 0;
     for (int v = 0; v < binned.rows; ++v) {
       const std::uint8_t* blue = binned.ptr<std::uint8_t>(v);
-      const float* s = scale.ptr<float>(v);
+      const float* threshold = threshold_grey.ptr<float>(v);
       float* ref = reference.ptr<float>(v);
-      float* since = active_since.ptr<float>(v);
+      float* since = active_since_s.ptr<float>(v);
       std::uint8_t* out = persistent.ptr<std::uint8_t>(v);
-      for (int u = 0; u < binned.cols; ++u) {
-        const float b = blue[u];
-        const bool active = b - ref[u] > rise_grey * s[u];
-        if (active) {
-          ++active_bins;
-          if (std::isnan(since[u])) since[u] = float(t_s);
-        } else {
-          since[u] = NAN;
-          ref[u] = alpha * ref[u] + (1 - alpha) * b;
-        }
-        out[u] = active && t_s - since[u] >= persistence_s ? 255 : 0;
+      // Branch-free, so that the compiler vectorises it: the loop runs over every bin, twice in
+      // the adaptive variant.
+      for (int u = 0; u < cols; ++u) {
+        const float b = blue[u], r = ref[u];
+        const float followed = alpha * r + (1 - alpha) * b,
+                    earliest = std::min(since[u], elapsed_s);
+        const bool is_active = b - r > threshold[u];
+        active += is_active;
+        since[u] = is_active ? earliest : INFINITY;
+        ref[u] = is_active ? r : followed;
+        // Inactive bins hold INFINITY, so the test is false for them.
+        out[u] = std::uint8_t(-std::uint8_t(elapsed_s - since[u] >= persistence_s));
       }
     }
+    active_bins = active;
   }
 };
 
@@ -100,18 +105,22 @@ class Method2 final : public MethodBase {
                cv::INTER_AREA);
     // Only the adaptive variant's scaled thresholds need the base state kept apart.
     const bool scaled = !threshold_scale().empty();
-    if (unit_scale_.empty()) {
-      unit_scale_ = cv::Mat1f(bins, 1.0f);
-      // The motion threshold's per-pixel scale (§5), averaged over each bin, computed once.
-      if (scaled)
+    if (at_scale_.threshold_grey.empty()) {
+      first_t_s_ = in.t_s;
+      at_scale_.threshold_grey = cv::Mat1f(bins, float(p_.blue_rise_grey));
+      if (scaled) {
+        at_base_.threshold_grey = at_scale_.threshold_grey.clone();
+        // The motion threshold's per-pixel scale (§5), averaged over each bin, computed once.
+        cv::Mat1f bin_scale;
         cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
-                   bin_scale_, bins, 0, 0, cv::INTER_AREA);
+                   bin_scale, bins, 0, 0, cv::INTER_AREA);
+        at_scale_.threshold_grey = bin_scale * p_.blue_rise_grey;
+      }
     }
-    const float a = float(p_.reference_alpha);
-    at_scale_.update(binned_, scaled ? bin_scale_ : unit_scale_, p_.blue_rise_grey, a,
-                     p_.persistence_s, in.t_s);
-    if (scaled)
-      at_base_.update(binned_, unit_scale_, p_.blue_rise_grey, a, p_.persistence_s, in.t_s);
+    const float alpha = float(p_.reference_alpha), persistence_s = float(p_.persistence_s);
+    const float elapsed_s = float(in.t_s - first_t_s_);
+    at_scale_.update(binned_, alpha, persistence_s, elapsed_s);
+    if (scaled) at_base_.update(binned_, alpha, persistence_s, elapsed_s);
     const BinState& base = scaled ? at_base_ : at_scale_;
     illumination_ = base.active_bins > p_.active_fraction_max * bins.area();
     std::vector<Candidate> cells =
@@ -162,7 +171,7 @@ class Method2 final : public MethodBase {
   cv::Mat1b blue_, binned_;
   BinState at_scale_, at_base_;  // at the (scaled) thresholds; at the base one (adaptive only)
   ComponentScratch components_scratch_;
-  cv::Mat1f unit_scale_, bin_scale_;
+  double first_t_s_ = 0;
   bool illumination_ = false;
   int components_ = 0;
 };

@@ -32,12 +32,13 @@ struct Outcome {
   bool alarm_on_plume = false;  // an alarm region contains the source
 };
 
-Outcome run(Detector& detector, int frames, double opacity, bool plume = true) {
+Outcome run(Detector& detector, int frames, double opacity, bool plume = true,
+            double first_t_s = 0) {
   const cv::Mat bg = vigil::test::textured_background(kSize);
   Outcome o;
   for (int k = 0; k < frames; ++k) {
     const cv::Mat frame = plume ? plume_frame(bg, k, opacity) : vigil::test::with_noise(bg, k);
-    const FrameResult r = detector.process(frame, double(k));
+    const FrameResult r = detector.process(frame, first_t_s + k);
     bool alarm = false;
     for (const auto& region : r.regions)
       if (region.alarm) {
@@ -306,6 +307,23 @@ TEST_CASE("Method 2: persistence delays the alarm, many components are no alarm"
       alarms += r.alarm;
   }
   CHECK(alarms == 0);
+}
+
+TEST_CASE("frame times as Unix seconds give the alarms that times from 0 give", "[detect]") {
+  // A mast stamps frames with the clock: 1.7e9 s. In float that is good to 128 s only, so a time
+  // kept in float (Method 2's "active since") would persist every bin at once, or never.
+  for (const Method m : {Method::m1, Method::m2, Method::m3})
+    for (const Variant v : {Variant::standard, Variant::adaptive}) {
+      CAPTURE(to_string(m), to_string(v));
+      const SceneMaps maps = v == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
+      auto from_zero = make(m, v, maps);
+      auto from_clock = make(m, v, maps);
+      const Outcome zero = run(*from_zero, 40, 0.65);
+      const Outcome clock = run(*from_clock, 40, 0.65, true, 1.7e9);
+      REQUIRE(zero.alarm_on_plume);
+      CHECK(clock.first_alarm_frame == zero.first_alarm_frame);
+      CHECK(clock.alarm_frames == zero.alarm_frames);
+    }
 }
 
 TEST_CASE("adaptive variants: 30 m^2 and FRI decide what the standard would alarm on",
