@@ -48,21 +48,24 @@ struct Method2Params {
   }
 };
 
-// Per bin: the reference (A.2), since when the bin has been active, at one threshold map.
+// Per bin: the reference (A.2) and how long the bin has been active, at one threshold map.
 struct BinState {
   cv::Mat1f threshold_grey;  // per bin: the blue rise that makes it active, computed once
-  cv::Mat1f reference, active_since_s;
+  cv::Mat1f reference;
+  // Seconds since the bin became active; -infinity while it is not. A duration, not a time: a
+  // Unix time in float is good to 2 minutes, and even the time since the first frame would lose
+  // the seconds after a few months of running.
+  cv::Mat1f active_for_s;
   cv::Mat1b persistent;
   int active_bins = 0;
 
-  // One evaluation at elapsed_s since the first: a bin is active when its blue mean rises above
+  // One evaluation, dt_s after the previous one: a bin is active when its blue mean rises above
   // the reference by its threshold; inactive bins update the reference; active ones persist
-  // after persistence_s. Times are kept relative to the first frame so that float holds them to
-  // the millisecond for days (a Unix time in float is only good to 2 minutes).
-  void update(const cv::Mat1b& binned, float alpha, float persistence_s, float elapsed_s) {
+  // after persistence_s.
+  void update(const cv::Mat1b& binned, float alpha, float persistence_s, float dt_s) {
     if (reference.empty()) {
       binned.convertTo(reference, CV_32F);
-      active_since_s = cv::Mat1f(binned.size(), INFINITY);  // inactive
+      active_for_s = cv::Mat1f(binned.size(), -INFINITY);
     }
     persistent.create(binned.size());
     // Locals: the stores through uint8_t pointers could alias members, and stop vectorisation.
@@ -72,20 +75,19 @@ struct BinState {
       const std::uint8_t* blue = binned.ptr<std::uint8_t>(v);
       const float* threshold = threshold_grey.ptr<float>(v);
       float* ref = reference.ptr<float>(v);
-      float* since = active_since_s.ptr<float>(v);
+      float* age = active_for_s.ptr<float>(v);
       std::uint8_t* out = persistent.ptr<std::uint8_t>(v);
       // Branch-free, so that the compiler vectorises it: the loop runs over every bin, twice in
       // the adaptive variant.
       for (int u = 0; u < cols; ++u) {
         const float b = blue[u], r = ref[u];
-        const float followed = alpha * r + (1 - alpha) * b,
-                    earliest = std::min(since[u], elapsed_s);
+        const float followed = alpha * r + (1 - alpha) * b;
+        const float older = std::max(age[u] + dt_s, 0.0f);  // 0 for a bin active from now
         const bool is_active = b - r > threshold[u];
         active += is_active;
-        since[u] = is_active ? earliest : INFINITY;
+        age[u] = is_active ? older : -INFINITY;
         ref[u] = is_active ? r : followed;
-        // Inactive bins hold INFINITY, so the test is false for them.
-        out[u] = std::uint8_t(-std::uint8_t(elapsed_s - since[u] >= persistence_s));
+        out[u] = std::uint8_t(-std::uint8_t(age[u] >= persistence_s));  // never while inactive
       }
     }
     active_bins = active;
@@ -105,8 +107,9 @@ class Method2 final : public MethodBase {
                cv::INTER_AREA);
     // Only the adaptive variant's scaled thresholds need the base state kept apart.
     const bool scaled = !threshold_scale().empty();
+    const float dt_s = at_scale_.threshold_grey.empty() ? 0.0f : float(in.t_s - previous_t_s_);
+    previous_t_s_ = in.t_s;
     if (at_scale_.threshold_grey.empty()) {
-      first_t_s_ = in.t_s;
       at_scale_.threshold_grey = cv::Mat1f(bins, float(p_.blue_rise_grey));
       if (scaled) {
         at_base_.threshold_grey = at_scale_.threshold_grey.clone();
@@ -118,9 +121,8 @@ class Method2 final : public MethodBase {
       }
     }
     const float alpha = float(p_.reference_alpha), persistence_s = float(p_.persistence_s);
-    const float elapsed_s = float(in.t_s - first_t_s_);
-    at_scale_.update(binned_, alpha, persistence_s, elapsed_s);
-    if (scaled) at_base_.update(binned_, alpha, persistence_s, elapsed_s);
+    at_scale_.update(binned_, alpha, persistence_s, dt_s);
+    if (scaled) at_base_.update(binned_, alpha, persistence_s, dt_s);
     const BinState& base = scaled ? at_base_ : at_scale_;
     illumination_ = base.active_bins > p_.active_fraction_max * bins.area();
     std::vector<Candidate> cells =
@@ -171,7 +173,7 @@ class Method2 final : public MethodBase {
   cv::Mat1b blue_, binned_;
   BinState at_scale_, at_base_;  // at the (scaled) thresholds; at the base one (adaptive only)
   ComponentScratch components_scratch_;
-  double first_t_s_ = 0;
+  double previous_t_s_ = 0;
   bool illumination_ = false;
   int components_ = 0;
 };
