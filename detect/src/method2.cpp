@@ -107,9 +107,10 @@ class Method2 final : public MethodBase {
                cv::INTER_AREA);
     // Only the adaptive variant's scaled thresholds need the base state kept apart.
     const bool scaled = !threshold_scale().empty();
-    const float dt_s = at_scale_.threshold_grey.empty() ? 0.0f : float(in.t_s - previous_t_s_);
+    const bool first = at_scale_.threshold_grey.empty();
+    const float dt_s = first ? 0.0f : float(in.t_s - previous_t_s_);
     previous_t_s_ = in.t_s;
-    if (at_scale_.threshold_grey.empty()) {
+    if (first) {
       at_scale_.threshold_grey = cv::Mat1f(bins, float(p_.blue_rise_grey));
       if (scaled) {
         at_base_.threshold_grey = at_scale_.threshold_grey.clone();

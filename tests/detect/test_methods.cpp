@@ -311,7 +311,7 @@ TEST_CASE("Method 2: persistence delays the alarm, many components are no alarm"
 
 TEST_CASE("frame times as Unix seconds give the alarms that times from 0 give", "[detect]") {
   // A mast stamps frames with the clock: 1.7e9 s. In float that is good to 128 s only, so a time
-  // kept in float (Method 2's "active since") would persist every bin at once, or never.
+  // kept in float (as Method 2's "active since" once was) persists a bin at once, or too late.
   for (const Method m : {Method::m1, Method::m2, Method::m3})
     for (const Variant v : {Variant::standard, Variant::adaptive}) {
       CAPTURE(to_string(m), to_string(v));
