@@ -107,13 +107,10 @@ class Method2 final : public MethodBase {
                cv::INTER_AREA);
     // Only the adaptive variant's scaled thresholds need the base state kept apart.
     const bool scaled = !threshold_scale().empty();
-    const bool first = at_scale_.threshold_grey.empty();
-    const float dt_s = first ? 0.0f : float(in.t_s - previous_t_s_);
-    previous_t_s_ = in.t_s;
-    if (first) {
-      at_scale_.threshold_grey = cv::Mat1f(bins, float(p_.blue_rise_grey));
+    if (at_scale_.threshold_grey.empty()) {
+      const cv::Mat1f base_threshold(bins, float(p_.blue_rise_grey));
+      (scaled ? at_base_ : at_scale_).threshold_grey = base_threshold;
       if (scaled) {
-        at_base_.threshold_grey = at_scale_.threshold_grey.clone();
         // The motion threshold's per-pixel scale (§5), averaged over each bin, computed once.
         cv::Mat1f bin_scale;
         cv::resize(threshold_scale()(cv::Rect(0, 0, bins.width * bin_, bins.height * bin_)),
@@ -121,6 +118,7 @@ class Method2 final : public MethodBase {
         at_scale_.threshold_grey = bin_scale * p_.blue_rise_grey;
       }
     }
+    const float dt_s = float(in.dt_s);
     const float alpha = float(p_.reference_alpha), persistence_s = float(p_.persistence_s);
     at_scale_.update(binned_, alpha, persistence_s, dt_s);
     if (scaled) at_base_.update(binned_, alpha, persistence_s, dt_s);
@@ -174,7 +172,6 @@ class Method2 final : public MethodBase {
   cv::Mat1b blue_, binned_;
   BinState at_scale_, at_base_;  // at the (scaled) thresholds; at the base one (adaptive only)
   ComponentScratch components_scratch_;
-  double previous_t_s_ = 0;
   bool illumination_ = false;
   int components_ = 0;
 };

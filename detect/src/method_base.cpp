@@ -50,9 +50,10 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
                                 std::to_string(frame_size_.height));
   if (frames_ > 0 && !(t_s > last_t_s_))
     throw std::invalid_argument(name_ + ": frame times must increase");
+  const double dt_s = frames_ > 0 ? t_s - last_t_s_ : 0.0;
   if (frames_ > 0) {
     // A running estimate of the frame rate (flicker needs >= 8 fps).
-    const double rate = 1.0 / (t_s - last_t_s_);
+    const double rate = 1.0 / dt_s;
     fps_ = frames_ == 1 ? rate : 0.8 * fps_ + 0.2 * rate;
   }
   ++frames_;
@@ -73,7 +74,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     variable_horizontal_box(luma_, parameter_maps_.blur_radius_px, blurred_);
     std::swap(luma_, blurred_);
   }
-  const FrameInput in{bgr, luma_, chroma_, t_s, fps_};
+  const FrameInput in{bgr, luma_, chroma_, t_s, dt_s, fps_};
   std::vector<Candidate> candidates = find_candidates(in);
   std::vector<cv::Rect> boxes;
   for (const auto& c : candidates)

@@ -20,7 +20,8 @@ struct FrameInput {
   const cv::Mat1b& luma;  // blurred by distance in the adaptive variant (Methods 1 and 3)
   const cv::Mat1b& chroma_saturation;  // half resolution (luma_and_chroma)
   double t_s;
-  double fps;  // estimated from the frame times
+  double dt_s;  // since the previous frame; 0 for the first
+  double fps;   // estimated from the frame times
 };
 
 struct Verdict {
