@@ -212,9 +212,34 @@ void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv
   }
 }
 
+double min_ground_coverage_m2(const SceneMaps& maps, const cv::Rect& bbox, const cv::Mat1b& mask) {
+  double min_cov = INFINITY;
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      const int u = bbox.x + x, v = bbox.y + y;
+      if (mask(y, x) && has_ground(maps.pixel_class(v, u)))
+        min_cov = std::min(min_cov, double(maps.coverage_m2(v, u)));
+    }
+  return min_cov;
+}
+
+std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const SceneMaps& maps,
+                                          int min_pixels, int floor_px, int merge_gap_px,
+                                          ComponentScratch& scratch) {
+  if (floor_px >= min_pixels) return candidates_of(foreground, min_pixels, merge_gap_px, scratch);
+  std::vector<Candidate> candidates = candidates_of(foreground, floor_px, merge_gap_px, scratch);
+  std::erase_if(candidates, [&](const Candidate& c) {
+    if (c.pixel_count >= min_pixels) return false;
+    // All sky (no ground pixel): its area is unknown, as in measure_region.
+    const double coverage_m2 = min_ground_coverage_m2(maps, c.bbox, c.mask);
+    return !(std::isfinite(coverage_m2) && coverage_m2 * c.pixel_count >= paper::kMinRegionArea_m2);
+  });
+  return candidates;
+}
+
 bool measure_region(const SceneMaps& maps, Region& region) {
   if (maps.empty()) return false;
-  double min_cov = INFINITY, sum_cov = 0, sum_fri = 0;
+  double sum_cov = 0, sum_fri = 0;
   int fri_n = 0, lowest_v = -1, lowest_u = -1;
   std::vector<float> distances;
   for (int y = 0; y < region.mask.rows; ++y)
@@ -222,9 +247,7 @@ bool measure_region(const SceneMaps& maps, Region& region) {
       if (!region.mask(y, x)) continue;
       const int u = region.bbox.x + x, v = region.bbox.y + y;
       if (!has_ground(maps.pixel_class(v, u))) continue;
-      const double a = maps.coverage_m2(v, u);
-      min_cov = std::min(min_cov, a);
-      sum_cov += a;
+      sum_cov += maps.coverage_m2(v, u);
       distances.push_back(maps.distance_m(v, u));
       if (!maps.fri.empty()) {
         sum_fri += maps.fri(v, u);
@@ -238,7 +261,7 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   if (distances.empty()) return false;
   // §5: the conservative area is the smallest pixel's coverage times the pixel count (the sky
   // part of a plume has no coverage of its own; it is counted at the ground's smallest).
-  region.area_min_m2 = min_cov * region.pixel_count;
+  region.area_min_m2 = min_ground_coverage_m2(maps, region.bbox, region.mask) * region.pixel_count;
   region.area_sum_m2 = sum_cov;
   const auto mid = distances.begin() + std::ptrdiff_t(distances.size() / 2);
   std::nth_element(distances.begin(), mid, distances.end());

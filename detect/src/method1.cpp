@@ -84,8 +84,8 @@ class Method1 final : public MethodBase {
     cv::bitwise_not(not_foreground_, not_foreground_);
     cv::accumulateWeighted(in.chroma_saturation, chroma_background_, 1 - p_.background.alpha,
                            not_foreground_);
-    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
-                         components_scratch_);
+    return candidates_from(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
+                           components_scratch_);
   }
 
   // The mean of a half-resolution plane over a region's mask.

@@ -162,8 +162,8 @@ class Method3 final : public MethodBase {
       cv::accumulateWeighted(in.luma, luma_mean_, 1 - p_.input_alpha);
     luma_mean_.convertTo(slow_luma_, CV_8U);
     background_.apply(slow_luma_, threshold_scale(), foreground_);
-    return candidates_of(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
-                         components_scratch_);
+    return candidates_from(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
+                           components_scratch_);
   }
 
   double colour_fraction(const Candidate& c, const cv::Mat& bgr) const {

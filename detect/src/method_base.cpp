@@ -39,6 +39,16 @@ void MethodBase::start(cv::Size frame_size) {
                                          config_.adaptation_params, blur_allowed_);
 }
 
+std::vector<Candidate> MethodBase::candidates_from(const cv::Mat1b& foreground, int min_pixels,
+                                                   int merge_gap_px,
+                                                   ComponentScratch& scratch) const {
+  if (!adaptive_ || !config_.adaptations.min_area)
+    return candidates_of(foreground, min_pixels, merge_gap_px, scratch);
+  return candidates_by_area(foreground, maps_, min_pixels,
+                            int(config_.adaptation_params.candidate_floor_px), merge_gap_px,
+                            scratch);
+}
+
 FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw std::invalid_argument(name_ + ": frames must be 8-bit, 3-channel BGR");

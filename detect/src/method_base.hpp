@@ -66,6 +66,12 @@ class MethodBase : public Detector {
   // The size of the method's cells, px: how far a region's outline moves in one step.
   virtual double outline_cell_px() const { return 1; }
 
+  // The connected components of a method's foreground (candidates_of) of at least min_pixels
+  // pixels; in the adaptive variant with the min-area rule also smaller ones, down to
+  // AdaptationParams::candidate_floor_px, whose conservative area reaches the 30 m^2 (§5).
+  std::vector<Candidate> candidates_from(const cv::Mat1b& foreground, int min_pixels,
+                                         int merge_gap_px, ComponentScratch& scratch) const;
+
   bool adaptive() const { return adaptive_; }
   const SceneMaps& maps() const { return maps_; }
   const cv::Mat1f& threshold_scale() const { return parameter_maps_.threshold_scale; }

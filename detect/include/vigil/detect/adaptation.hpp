@@ -5,8 +5,10 @@
 #include <opencv2/core.hpp>
 
 #include <optional>
+#include <vector>
 
 #include "vigil/detect/detector.hpp"
+#include "vigil/detect/image_ops.hpp"
 #include "vigil/detect/params.hpp"
 
 namespace vigil::detect {
@@ -39,6 +41,18 @@ void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv
 // from the pixels of its mask; fields stay 0 / empty without maps. Returns false when the region
 // has no pixel with a ground point (all sky): its area and risk are unknown.
 bool measure_region(const SceneMaps& maps, Region& region);
+
+// The smallest coverage among the ground pixels of a mask at bbox, m^2; infinite when none of
+// its pixels sees ground (all sky).
+double min_ground_coverage_m2(const SceneMaps& maps, const cv::Rect& bbox, const cv::Mat1b& mask);
+
+// The candidates of a foreground under the min-area rule (§5: the pixel minimum gives way to
+// one in m^2): components of at least min_pixels pixels (candidates_of), and smaller ones down
+// to floor_px whose conservative area, smallest ground coverage times pixel count, reaches
+// 30 m^2 (AdaptationParams::candidate_floor_px).
+std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const SceneMaps& maps,
+                                          int min_pixels, int floor_px, int merge_gap_px,
+                                          ComponentScratch& scratch);
 
 // The areas the growth rule compares: both observations' pixel counts times the smaller of their
 // smallest pixel coverages. Our choice, the paper's conservative min-coverage formula applied to

@@ -58,6 +58,15 @@ struct AdaptationParams {
   // seeds 1-4 (docs/EVALUATION.md): Method 3 adaptive cd 0.535 -> 0.546, fa 0.021 -> 0.016.
   double edge_radius_px = 2.0;
   double edge_distance_ratio = 1.5;
+  // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
+  // minimum where that admits smaller regions (§5: "a threshold, defined by the number of
+  // pixels" is replaced by one in metres): a candidate of fewer pixels than the method's minimum
+  // is kept when its conservative area reaches 30 m^2, down to this floor, px. Beyond ~7 km a
+  // 30 m^2 plume is 1 px, and the suite's plumes there are 4-5 px wide with a core of 1-2 px
+  // above the threshold, which the methods' 6-px minimum drops. The floor keeps a region enough
+  // pixels for the methods' colour, texture and shape tests (our choice: 5, from seeds 1-4; 4
+  // found more but let a 13-km horizon band through, docs/EVALUATION.md).
+  double candidate_floor_px = 5.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
