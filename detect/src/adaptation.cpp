@@ -226,6 +226,7 @@ double min_ground_coverage_m2(const SceneMaps& maps, const cv::Rect& bbox, const
 std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const SceneMaps& maps,
                                           int min_pixels, int floor_px, int merge_gap_px,
                                           ComponentScratch& scratch) {
+  floor_px = std::max(floor_px, 1);
   if (floor_px >= min_pixels) return candidates_of(foreground, min_pixels, merge_gap_px, scratch);
   std::vector<Candidate> candidates = candidates_of(foreground, floor_px, merge_gap_px, scratch);
   std::erase_if(candidates, [&](const Candidate& c) {
