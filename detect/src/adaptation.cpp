@@ -132,7 +132,9 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   ParameterMaps out;
   // Only the maps an adaptation uses are allocated (a 1080p float map is 8 MB).
   const bool blur = switches.blur && blur_allowed;
-  if (maps.empty() || !(switches.motion_threshold || blur)) return out;
+  // The min-area rule reads the edges of the maps too (candidates_by_area).
+  const bool edges_needed = switches.motion_threshold || switches.min_area;
+  if (maps.empty() || !(edges_needed || blur)) return out;
   if (switches.motion_threshold) out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
   if (blur) out.blur_radius_px = cv::Mat1b(frame_size, std::uint8_t(0));
   std::vector<float> ground;
@@ -156,11 +158,11 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   const double log_min = std::log(std::max(d_min, 1.0));
   const double log_span = std::max(std::log(std::max(d_max, 1.0)) - log_min, 1e-6);
   const cv::Mat1f log_distance =
-      switches.motion_threshold ? log_distance_plane(maps, frame_size, d_max) : cv::Mat1f();
-  const cv::Mat1b edges =
-      switches.motion_threshold
-          ? map_edges(maps, log_distance, params.edge_radius_px, params.edge_distance_ratio)
-          : cv::Mat1b();
+      edges_needed ? log_distance_plane(maps, frame_size, d_max) : cv::Mat1f();
+  if (edges_needed)
+    out.map_edges =
+        map_edges(maps, log_distance, params.edge_radius_px, params.edge_distance_ratio);
+  const cv::Mat1b& edges = out.map_edges;
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
       const std::uint8_t c = maps.pixel_class(v, u);
@@ -224,13 +226,17 @@ double min_ground_coverage_m2(const SceneMaps& maps, const cv::Rect& bbox, const
 }
 
 std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const SceneMaps& maps,
-                                          int min_pixels, int floor_px, int merge_gap_px,
-                                          ComponentScratch& scratch) {
+                                          const cv::Mat1b& edges, int min_pixels, int floor_px,
+                                          int merge_gap_px, ComponentScratch& scratch) {
   floor_px = std::max(floor_px, 1);
   if (floor_px >= min_pixels) return candidates_of(foreground, min_pixels, merge_gap_px, scratch);
   std::vector<Candidate> candidates = candidates_of(foreground, floor_px, merge_gap_px, scratch);
   std::erase_if(candidates, [&](const Candidate& c) {
     if (c.pixel_count >= min_pixels) return false;
+    // A few pixels on an edge of the maps mix two surfaces that brighten apart (the reason the
+    // threshold is not lowered there, AdaptationParams::edge_radius_px): a skyline's shimmer,
+    // not a plume's core.
+    if (!edges.empty() && cv::countNonZero(edges(c.bbox) & c.mask) > 0) return true;
     // All sky (no ground pixel): its area is unknown, as in measure_region.
     const double coverage_m2 = min_ground_coverage_m2(maps, c.bbox, c.mask);
     return !(std::isfinite(coverage_m2) && coverage_m2 * c.pixel_count >= paper::kMinRegionArea_m2);

@@ -44,7 +44,7 @@ std::vector<Candidate> MethodBase::candidates_from(const cv::Mat1b& foreground, 
                                                    ComponentScratch& scratch) const {
   if (!adaptive_ || !config_.adaptations.min_area)
     return candidates_of(foreground, min_pixels, merge_gap_px, scratch);
-  return candidates_by_area(foreground, maps_, min_pixels,
+  return candidates_by_area(foreground, maps_, parameter_maps_.map_edges, min_pixels,
                             int(config_.adaptation_params.candidate_floor_px), merge_gap_px,
                             scratch);
 }

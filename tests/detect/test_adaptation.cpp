@@ -305,36 +305,39 @@ TEST_CASE("candidates: components merge across small gaps, specks are dropped", 
 
 TEST_CASE("with the min-area rule, candidates below the pixel minimum are kept from 30 m^2 on",
           "[detect]") {
-  // Left half 10 m^2 per pixel (far land), right half 1 m^2 (near land).
-  cv::Mat1b fg(40, 80, std::uint8_t(0));
+  // Left half 10 m^2 per pixel (far land), right half 1 m^2 (near land); no edges of the maps.
+  cv::Mat1b fg(40, 80, std::uint8_t(0)), edges(fg.size(), std::uint8_t(0));
   auto maps = vigil::test::flat_maps(fg.size(), 1.0);
   maps.coverage_m2.colRange(0, 40).setTo(10.0f);
-  fg(cv::Rect(5, 5, 1, 5)).setTo(255);    // 5 px far: 50 m^2, kept
-  fg(cv::Rect(5, 25, 1, 4)).setTo(255);   // 4 px far: 40 m^2, but below the 5-px floor
-  fg(cv::Rect(45, 5, 1, 5)).setTo(255);   // 5 px near: 5 m^2, dropped
+  fg(cv::Rect(5, 5, 1, 4)).setTo(255);    // 4 px far: 40 m^2, kept
+  fg(cv::Rect(5, 25, 1, 3)).setTo(255);   // 3 px far: 30 m^2, but below the 4-px floor
+  fg(cv::Rect(45, 5, 1, 4)).setTo(255);   // 4 px near: 4 m^2, dropped
   fg(cv::Rect(45, 25, 2, 4)).setTo(255);  // 8 px near: the method's own minimum, kept
   ComponentScratch scratch;
-  const auto boxes = [](const std::vector<Candidate>& cs) {
+  const auto boxes = [&](int floor_px) {
     std::vector<cv::Rect> out;
-    for (const auto& c : cs)
+    for (const auto& c : candidates_by_area(fg, maps, edges, 6, floor_px, 1, scratch))
       out.push_back(c.bbox);
     std::sort(out.begin(), out.end(), [](auto a, auto b) { return a.x + a.y < b.x + b.y; });
     return out;
   };
-  CHECK(boxes(candidates_by_area(fg, maps, 6, 5, 1, scratch)) ==
-        std::vector<cv::Rect>{{5, 5, 1, 5}, {45, 25, 2, 4}});
+  CHECK(boxes(4) == std::vector<cv::Rect>{{5, 5, 1, 4}, {45, 25, 2, 4}});
   // The smallest coverage is read on ground pixels only: the sky part of a plume has none.
-  maps.coverage_m2(cv::Rect(45, 5, 1, 4)).setTo(0.001f);
-  maps.pixel_class(cv::Rect(45, 5, 1, 4)).setTo(1);  // sky
-  maps.coverage_m2(9, 45) = 10.0f;
-  CHECK(boxes(candidates_by_area(fg, maps, 6, 5, 1, scratch)) ==
-        std::vector<cv::Rect>{{5, 5, 1, 5}, {45, 5, 1, 5}, {45, 25, 2, 4}});
+  maps.coverage_m2(cv::Rect(45, 5, 1, 3)).setTo(0.001f);
+  maps.pixel_class(cv::Rect(45, 5, 1, 3)).setTo(1);  // sky
+  maps.coverage_m2(8, 45) = 10.0f;
+  CHECK(boxes(4) == std::vector<cv::Rect>{{5, 5, 1, 4}, {45, 5, 1, 4}, {45, 25, 2, 4}});
   // All sky, its area unknown: dropped.
-  maps.pixel_class(9, 45) = 1;
-  CHECK(boxes(candidates_by_area(fg, maps, 6, 5, 1, scratch)).size() == 2);
+  maps.pixel_class(8, 45) = 1;
+  CHECK(boxes(4) == std::vector<cv::Rect>{{5, 5, 1, 4}, {45, 25, 2, 4}});
+  // A small candidate touching an edge of the maps is dropped; one of the method's own minimum
+  // is not.
+  edges(7, 5) = 255;
+  edges(26, 46) = 255;
+  CHECK(boxes(4) == std::vector<cv::Rect>{{45, 25, 2, 4}});
   // With the floor at the minimum, the pixel minimum alone decides.
-  CHECK(boxes(candidates_by_area(fg, maps, 6, 6, 1, scratch)) ==
-        std::vector<cv::Rect>{{45, 25, 2, 4}});
+  edges.setTo(0);
+  CHECK(boxes(6) == std::vector<cv::Rect>{{45, 25, 2, 4}});
 }
 
 TEST_CASE("the growth rule compares areas at one coverage", "[detect]") {

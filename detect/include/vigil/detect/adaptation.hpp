@@ -27,6 +27,10 @@ struct ParameterMaps {
   // the adaptation is off.
   cv::Mat1b blur_radius_px;
   bool blur_active = false;
+  // 255 within AdaptationParams::edge_radius_px of an edge of the maps (a change of class, or a
+  // jump of ground distance): where the threshold is not lowered, and where a candidate below the
+  // method's pixel minimum is not kept by its area. Empty when neither adaptation is on.
+  cv::Mat1b map_edges;
 };
 
 ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
@@ -49,10 +53,11 @@ double min_ground_coverage_m2(const SceneMaps& maps, const cv::Rect& bbox, const
 // The candidates of a foreground under the min-area rule (§5: the pixel minimum gives way to
 // one in m^2): components of at least min_pixels pixels (candidates_of), and smaller ones down
 // to floor_px whose conservative area, smallest ground coverage times pixel count, reaches
-// 30 m^2 (AdaptationParams::candidate_floor_px).
+// 30 m^2 (AdaptationParams::candidate_floor_px) and none of whose pixels lies on the edges of
+// the maps (ParameterMaps::map_edges; empty: none).
 std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const SceneMaps& maps,
-                                          int min_pixels, int floor_px, int merge_gap_px,
-                                          ComponentScratch& scratch);
+                                          const cv::Mat1b& edges, int min_pixels, int floor_px,
+                                          int merge_gap_px, ComponentScratch& scratch);
 
 // The areas the growth rule compares: both observations' pixel counts times the smaller of their
 // smallest pixel coverages. Our choice, the paper's conservative min-coverage formula applied to

@@ -61,12 +61,13 @@ struct AdaptationParams {
   // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
   // minimum where that admits smaller regions (§5: "a threshold, defined by the number of
   // pixels" is replaced by one in metres): a candidate of fewer pixels than the method's minimum
-  // is kept when its conservative area reaches 30 m^2, down to this floor, px. Beyond ~7 km a
-  // 30 m^2 plume is 1 px, and the suite's plumes there are 4-5 px wide with a core of 1-2 px
-  // above the threshold, which the methods' 6-px minimum drops. The floor keeps a region enough
-  // pixels for the methods' colour, texture and shape tests (our choice: 5, from seeds 1-4; 4
-  // found more but let a 13-km horizon band through, docs/EVALUATION.md).
-  double candidate_floor_px = 5.0;
+  // is kept when its conservative area reaches 30 m^2, down to this floor, px, unless a pixel of
+  // it lies within edge_radius_px of an edge of the maps. Beyond ~7 km a 30 m^2 plume is 1 px,
+  // and the suite's plumes there are 4-5 px wide with only their core above the threshold,
+  // which the methods' 6-px minimum drops. The floor leaves the methods' colour, texture and
+  // shape tests something to measure (our choice: 4, from 3-5 on seeds 1-4; 3 let a 13-km
+  // skyline band through, as 4 did before the edge condition, docs/EVALUATION.md).
+  double candidate_floor_px = 4.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
