@@ -246,7 +246,7 @@ std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const Sce
 
 bool measure_region(const SceneMaps& maps, Region& region) {
   if (maps.empty()) return false;
-  double sum_cov = 0, sum_fri = 0;
+  double min_cov = INFINITY, sum_cov = 0, sum_fri = 0;
   int fri_n = 0, lowest_v = -1, lowest_u = -1;
   std::vector<float> distances;
   for (int y = 0; y < region.mask.rows; ++y)
@@ -254,7 +254,10 @@ bool measure_region(const SceneMaps& maps, Region& region) {
       if (!region.mask(y, x)) continue;
       const int u = region.bbox.x + x, v = region.bbox.y + y;
       if (!has_ground(maps.pixel_class(v, u))) continue;
-      sum_cov += maps.coverage_m2(v, u);
+      // The smallest coverage in the same pass (min_ground_coverage_m2 walks a mask alone).
+      const double a = maps.coverage_m2(v, u);
+      min_cov = std::min(min_cov, a);
+      sum_cov += a;
       distances.push_back(maps.distance_m(v, u));
       if (!maps.fri.empty()) {
         sum_fri += maps.fri(v, u);
@@ -268,7 +271,7 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   if (distances.empty()) return false;
   // §5: the conservative area is the smallest pixel's coverage times the pixel count (the sky
   // part of a plume has no coverage of its own; it is counted at the ground's smallest).
-  region.area_min_m2 = min_ground_coverage_m2(maps, region.bbox, region.mask) * region.pixel_count;
+  region.area_min_m2 = min_cov * region.pixel_count;
   region.area_sum_m2 = sum_cov;
   const auto mid = distances.begin() + std::ptrdiff_t(distances.size() / 2);
   std::nth_element(distances.begin(), mid, distances.end());
