@@ -60,6 +60,10 @@ struct Method3Params {
   // never holds still to the pixel (our choice; found on the false alarms of seed 2, clear17,
   // docs/EVALUATION.md).
   double frozen_steps = 3;
+  // ... nor one whose newest outline repeats one of the last dynamics_steps with another between
+  // (Track::returned): a patch flipping between two shapes reads as growth every other step
+  // (our choice; found on the false alarms of seed 2, clear19, docs/EVALUATION.md).
+  double reject_returns = 1;
   // Regions flatter than this are edges shifted by mast shake or glitter lines, not a plume that
   // rises (our choice).
   double min_height_px = 3;
@@ -97,6 +101,7 @@ struct Method3Params {
     t.add("growth_span_s", &growth_span_s);
     t.add("min_height_px", &min_height_px);
     t.add("frozen_steps", &frozen_steps);
+    t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);
     t.add("confirm_frames", &confirm_frames);
     return t;
@@ -190,7 +195,8 @@ class Method3 final : public MethodBase {
   bool dynamics(const Track& track) const {
     const auto& h = track.history;  // this frame's observation is recorded after judging
     const std::size_t steps = std::size_t(p_.dynamics_steps);
-    if (h.size() < steps || frozen(track)) return false;
+    if (h.size() < steps || frozen(track) || (p_.reject_returns > 0 && track.returned(steps)))
+      return false;
     int growing = 0;
     for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k)
       growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;

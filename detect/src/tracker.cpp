@@ -27,6 +27,23 @@ Track::StillRun Track::still_run() const {
   return run;
 }
 
+bool Track::returned(std::size_t window) const {
+  if (history.size() < 3) return false;
+  const Observation& now = history.back();
+  const auto same = [&](const Observation& o) {
+    return o.pixel_count == now.pixel_count && o.bbox == now.bbox;
+  };
+  bool changed = false;
+  const std::size_t oldest = history.size() - 1 - std::min(window, history.size() - 1);
+  for (std::size_t k = history.size() - 1; k-- > oldest;) {
+    if (!same(history[k]))
+      changed = true;
+    else if (changed)
+      return true;
+  }
+  return false;
+}
+
 std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
   const auto grow = [&](cv::Rect r) {
     return cv::Rect(r.x - margin_px_, r.y - margin_px_, r.width + 2 * margin_px_,

@@ -117,6 +117,16 @@ cv::Mat still_patch_frame(const cv::Mat& bg, int k) {
   return frame;
 }
 
+// The same patch, grown, then flipping: every third frame its top 3 rows are gone, so it never
+// holds still three frames in a row (seed 2's clear19: a 4.6-km patch flipping between 10 and
+// 7 px).
+cv::Mat flipping_patch_frame(const cv::Mat& bg, int k) {
+  if (k < 16 || k % 3 != 1) return still_patch_frame(bg, k);
+  cv::Mat frame = bg.clone();
+  frame(cv::Rect(150, kBaseRow - 9, 20, 9)).setTo(cv::Scalar(175, 180, 180));
+  return frame;
+}
+
 }  // namespace
 
 TEST_CASE("Method 1 finds a slowly growing translucent plume and nothing in a static scene",
@@ -231,6 +241,26 @@ TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no al
   };
   CHECK(run_patch(3) == 0);
   CHECK(run_patch(0) > 0);  // the rule off: the same patch passes the dynamics once grown
+}
+
+TEST_CASE("Method 3: a patch that flips between two outlines is no alarm", "[detect][m3]") {
+  // Read as growth every third frame, it passes the dynamics unless a return to an outline seen
+  // in the last steps fails them (Track::returned).
+  const auto run_patch = [](double reject_returns) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::standard;
+    c.overrides["reject_returns"] = reject_returns;
+    auto d = make_detector(c, {});
+    const cv::Mat bg = vigil::test::textured_background(kSize);
+    int alarms = 0;
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(flipping_patch_frame(bg, k), k).regions)
+        alarms += r.alarm;
+    return alarms;
+  };
+  CHECK(run_patch(1) == 0);
+  CHECK(run_patch(0) > 0);  // the rule off: the flips pass the dynamics, frozen rule or not
 }
 
 TEST_CASE("adaptive variants: a region that holds still longer than smoke can loses its alarm",

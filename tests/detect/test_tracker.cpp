@@ -50,3 +50,29 @@ TEST_CASE("a track knows for how long its region has kept its box and pixel coun
   CHECK(track.still_run().observations == 1);
   CHECK(track.still_run().span_s == 0);
 }
+
+TEST_CASE("a track knows when its region comes back to an outline it had just left", "[detect]") {
+  Track track;
+  const cv::Rect tall(187, 431, 6, 7), flat(187, 434, 6, 4);
+  track.record({0.0, 10, 9.3, 434, tall});
+  track.record({1.0, 7, 9.3, 435, flat});
+  CHECK_FALSE(track.returned(4));  // two observations: nothing to come back to
+  track.record({2.0, 10, 9.3, 434, tall});
+  CHECK(track.returned(4));        // tall, flat, tall: the patch of seed 2's clear19
+  CHECK_FALSE(track.returned(1));  // ... but not within the one observation before
+  track.record({3.0, 10, 9.3, 434, tall});
+  CHECK(track.returned(4));  // held since, the flip is still in the window
+  CHECK_FALSE(track.returned(2));
+  // A plume grows: one pixel more, or the same count in a box one row taller, is a new outline.
+  Track plume;
+  for (int t = 0; t < 6; ++t)
+    plume.record({double(t), 10 + t, 9.3, 434, cv::Rect(187, 431 - t / 2, 6, 7 + t / 2)});
+  CHECK_FALSE(plume.returned(6));
+  plume.record({6.0, 15, 9.3, 434, cv::Rect(187, 428, 6, 10)});  // the count of t = 5, taller
+  CHECK_FALSE(plume.returned(6));
+  // Held still (the frozen rule's case) is not a return: nothing different lies between.
+  Track still;
+  for (int t = 0; t < 5; ++t)
+    still.record({double(t), 10, 9.3, 434, tall});
+  CHECK_FALSE(still.returned(4));
+}

@@ -41,6 +41,10 @@ struct Track {
     double span_s = 0;
   };
   StillRun still_run() const;
+  // Whether the newest observation repeats, to the pixel (box and pixel count), one of the
+  // `window` before it from which a different one separates it: a region flipping between
+  // shapes, as the edge of a lasting change does, while smoke does not come back to an outline.
+  bool returned(std::size_t window) const;
 };
 
 class Tracker {
