@@ -322,6 +322,7 @@ TEST_CASE("with the min-area rule, candidates below the pixel minimum are kept f
     return out;
   };
   CHECK(boxes(4) == std::vector<cv::Rect>{{5, 5, 1, 4}, {45, 25, 2, 4}});
+  CHECK(boxes(2) == std::vector<cv::Rect>{{5, 5, 1, 4}, {5, 25, 1, 3}, {45, 25, 2, 4}});
   // The smallest coverage is read on ground pixels only: the sky part of a plume has none.
   maps.coverage_m2(cv::Rect(45, 5, 1, 3)).setTo(0.001f);
   maps.pixel_class(cv::Rect(45, 5, 1, 3)).setTo(1);  // sky

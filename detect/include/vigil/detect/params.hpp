@@ -64,10 +64,12 @@ struct AdaptationParams {
   // is kept when its conservative area reaches 30 m^2, down to this floor, px, unless a pixel of
   // it lies within edge_radius_px of an edge of the maps. Beyond ~7 km a 30 m^2 plume is 1 px,
   // and the suite's plumes there are 4-5 px wide with only their core above the threshold,
-  // which the methods' 6-px minimum drops. The floor leaves the methods' colour, texture and
-  // shape tests something to measure (our choice: 4, from 3-5 on seeds 1-4; 3 let a 13-km
-  // skyline band through, as 4 did before the edge condition, docs/EVALUATION.md).
-  double candidate_floor_px = 4.0;
+  // which the methods' 6-px minimum drops. 2 px: the smallest component the segmentation keeps
+  // (candidates_of drops single pixels as specks), so in effect no pixel floor, as in §5 (our
+  // choice: Method 3 pooled over seeds 1-4, cd 0.564 at 4, 0.577 at 3, 0.585 at 2, fa 0.006 at
+  // each, with the flip rule of Method 3's dynamics, Track::returned; before that rule, fa was
+  // 0.012 at 4 and 0.013 at 3, docs/EVALUATION.md).
+  double candidate_floor_px = 2.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
