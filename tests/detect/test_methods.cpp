@@ -127,6 +127,22 @@ cv::Mat flipping_patch_frame(const cv::Mat& bg, int k) {
   return frame;
 }
 
+// Alarm frames of Method 3 standard, one parameter overridden, over 40 frames of a patch scene.
+int method3_patch_alarms(cv::Mat (*frame_at)(const cv::Mat&, int), const std::string& parameter,
+                         double value) {
+  DetectorConfig c;
+  c.method = Method::m3;
+  c.variant = Variant::standard;
+  c.overrides[parameter] = value;
+  auto d = make_detector(c, {});
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  int alarms = 0;
+  for (int k = 0; k < 40; ++k)
+    for (const auto& r : d->process(frame_at(bg, k), k).regions)
+      alarms += r.alarm;
+  return alarms;
+}
+
 }  // namespace
 
 TEST_CASE("Method 1 finds a slowly growing translucent plume and nothing in a static scene",
@@ -225,19 +241,7 @@ TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no al
           "[detect][m3]") {
   // still_patch_frame: smoke never holds still to the pixel.
   const auto run_patch = [](double frozen_steps) {
-    DetectorConfig c;
-    c.method = Method::m3;
-    c.variant = Variant::standard;
-    c.overrides["frozen_steps"] = frozen_steps;
-    auto d = make_detector(c, {});
-    const cv::Mat bg = vigil::test::textured_background(kSize);
-    int alarms = 0;
-    for (int k = 0; k < 40; ++k) {
-      const cv::Mat frame = still_patch_frame(bg, k);
-      for (const auto& r : d->process(frame, k).regions)
-        alarms += r.alarm;
-    }
-    return alarms;
+    return method3_patch_alarms(still_patch_frame, "frozen_steps", frozen_steps);
   };
   CHECK(run_patch(3) == 0);
   CHECK(run_patch(0) > 0);  // the rule off: the same patch passes the dynamics once grown
@@ -247,17 +251,7 @@ TEST_CASE("Method 3: a patch that flips between two outlines is no alarm", "[det
   // Read as growth every third frame, it passes the dynamics unless a return to an outline seen
   // in the last steps fails them (Track::returned).
   const auto run_patch = [](double reject_returns) {
-    DetectorConfig c;
-    c.method = Method::m3;
-    c.variant = Variant::standard;
-    c.overrides["reject_returns"] = reject_returns;
-    auto d = make_detector(c, {});
-    const cv::Mat bg = vigil::test::textured_background(kSize);
-    int alarms = 0;
-    for (int k = 0; k < 40; ++k)
-      for (const auto& r : d->process(flipping_patch_frame(bg, k), k).regions)
-        alarms += r.alarm;
-    return alarms;
+    return method3_patch_alarms(flipping_patch_frame, "reject_returns", reject_returns);
   };
   CHECK(run_patch(1) == 0);
   CHECK(run_patch(0) > 0);  // the rule off: the flips pass the dynamics, frozen rule or not
