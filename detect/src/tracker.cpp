@@ -20,7 +20,7 @@ Track::StillRun Track::still_run() const {
   if (history.empty()) return run;
   const Observation& now = history.back();
   for (auto it = history.rbegin(); it != history.rend(); ++it) {
-    if (it->pixel_count != now.pixel_count || it->bbox != now.bbox) break;
+    if (!it->same_outline(now)) break;
     ++run.observations;
     run.span_s = now.t_s - it->t_s;
   }
@@ -30,13 +30,10 @@ Track::StillRun Track::still_run() const {
 bool Track::returned(std::size_t window) const {
   if (history.size() < 3) return false;
   const Observation& now = history.back();
-  const auto same = [&](const Observation& o) {
-    return o.pixel_count == now.pixel_count && o.bbox == now.bbox;
-  };
   bool changed = false;
   const std::size_t oldest = history.size() - 1 - std::min(window, history.size() - 1);
   for (std::size_t k = history.size() - 1; k-- > oldest;) {
-    if (!same(history[k]))
+    if (!history[k].same_outline(now))
       changed = true;
     else if (changed)
       return true;

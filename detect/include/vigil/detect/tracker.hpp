@@ -19,6 +19,10 @@ struct Observation {
   cv::Rect bbox;
   int top_y() const { return bbox.y; }
   int bottom_y() const { return bbox.y + bbox.height - 1; }  // the region's lowest row
+  // The same outline to the pixel: box and pixel count (what still_run and returned compare).
+  bool same_outline(const Observation& o) const {
+    return pixel_count == o.pixel_count && bbox == o.bbox;
+  }
 };
 
 struct Track {
