@@ -55,6 +55,14 @@ struct Method3Params {
   // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
   // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
   double growth_span_s = 8;
+  // A track younger than that passes the test over this shorter span when its region grew in
+  // every one of the last dynamics_steps steps, its top rose over the span and its box now holds
+  // the box then (within young_box_slack_px): a young plume grows around its first outline from
+  // its first seconds, while a lasting change's edge, which the 8 s are there for, does not keep
+  // growing, and a drifting shadow leaves its first outline (our choice; 0 = off). Pooled over
+  // seeds 1-4 the first alarms come ~5 frames earlier, cd +0.017 standard and +0.019 adaptive, with
+  // no added false-alarm frame (docs/EVALUATION.md).
+  double young_span_s = 3, young_box_slack_px = 1;
   // A region whose box and pixel count have not changed over this many observations is a stuck
   // background patch (the edge of a lasting change, left by a passing shadow), not smoke, which
   // never holds still to the pixel (our choice; found on the false alarms of seed 2, clear17,
@@ -99,6 +107,8 @@ struct Method3Params {
     t.add("dynamics_growing_min", &dynamics_growing_min);
     t.add("sky_blue_margin", &sky_blue_margin);
     t.add("growth_span_s", &growth_span_s);
+    t.add("young_span_s", &young_span_s);
+    t.add("young_box_slack_px", &young_box_slack_px);
     t.add("min_height_px", &min_height_px);
     t.add("frozen_steps", &frozen_steps);
     t.add("reject_returns", &reject_returns);
@@ -197,13 +207,23 @@ class Method3 final : public MethodBase {
     const std::size_t steps = std::size_t(p_.dynamics_steps);
     if (h.size() < steps || frozen(track) || (p_.reject_returns > 0 && track.returned(steps)))
       return false;
-    int growing = 0;
-    for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k)
+    int growing = 0, grown = 0;  // steps not shrinking below the tolerance; steps adding pixels
+    for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k) {
       growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;
+      grown += h[k].pixel_count > h[k - 1].pixel_count;
+    }
     const auto& old = h[h.size() - steps];
     const auto& now = h.back();
     const Observation* span = track.before(now.t_s, p_.growth_span_s);
-    const bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
+    bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
+    if (!span && p_.young_span_s > 0) {
+      span = track.before(now.t_s, p_.young_span_s);
+      const int slack = int(p_.young_box_slack_px);
+      const cv::Rect around(now.bbox.x - slack, now.bbox.y - slack, now.bbox.width + 2 * slack,
+                            now.bbox.height + 2 * slack);
+      grew = span && grown == int(steps) - 1 && now.top_y() < span->top_y() &&
+             (span->bbox & around) == span->bbox;
+    }
     return grew && growing >= p_.dynamics_growing_min - 1 &&
            now.centroid_y <= old.centroid_y + p_.centroid_sink_px &&
            now.top_y() <= old.top_y() + p_.top_sink_px &&

@@ -128,11 +128,15 @@ cv::Mat flipping_patch_frame(const cv::Mat& bg, int k) {
 }
 
 // Alarm frames of Method 3 standard, one parameter overridden, over 40 frames of a patch scene.
+// The young span is off: growing in every step for 6 s with its top rising, the patch is a young
+// plume to it (the test "... before its track is 8 s old" shows what that costs); these tests
+// are of the rules that judge what the 8-s span sees.
 int method3_patch_alarms(cv::Mat (*frame_at)(const cv::Mat&, int), const std::string& parameter,
                          double value) {
   DetectorConfig c;
   c.method = Method::m3;
   c.variant = Variant::standard;
+  c.overrides["young_span_s"] = 0;
   c.overrides[parameter] = value;
   auto d = make_detector(c, {});
   const cv::Mat bg = vigil::test::textured_background(kSize);
@@ -204,18 +208,59 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
 
 TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow does, is no alarm",
           "[detect][m3]") {
-  auto d = make(Method::m3, Variant::standard);
   const cv::Mat bg = vigil::test::textured_background(kSize);
-  int alarms = 0;
-  for (int k = 0; k < 40; ++k) {
-    cv::Mat frame = bg;
-    const int radius = 10 + (k - 10) / 2;  // grows, and its base stays on row 170
-    if (k >= 10)
-      frame = vigil::test::with_plume(bg, {40 + 6 * (k - 10), 170 - radius}, radius, 0.65);
-    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-      alarms += r.alarm;
-  }
-  CHECK(alarms == 0);
+  const auto alarms = [&](double young_box_slack_px) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::standard;
+    c.overrides["young_box_slack_px"] = young_box_slack_px;
+    auto d = make_detector(c, {});
+    int n = 0;
+    for (int k = 0; k < 40; ++k) {
+      cv::Mat frame = bg;
+      const int radius = 10 + (k - 10) / 2;  // grows, and its base stays on row 170
+      if (k >= 10)
+        frame = vigil::test::with_plume(bg, {40 + 6 * (k - 10), 170 - radius}, radius, 0.65);
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        n += r.alarm;
+    }
+    return n;
+  };
+  CHECK(alarms(1) == 0);
+  // Its region grows in every step with its trail, top rising: only the young track's box that
+  // must hold its box of 3 s before keeps it from passing early.
+  CHECK(alarms(1000) > 0);
+}
+
+TEST_CASE("Method 3: a plume growing in place in every step is alarmed before its track is 8 s old",
+          "[detect][m3]") {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const auto first_alarm = [&](double young_span_s) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::standard;
+    c.overrides["young_span_s"] = young_span_s;
+    auto d = make_detector(c, {});
+    for (int k = 0; k < 40; ++k) {
+      cv::Mat frame = bg;
+      const int radius = 8 + std::max(k - 10, 0);  // 1 px a second, upwards from row 160
+      if (k >= 10)
+        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        if (r.alarm && r.bbox.contains(kSource)) return k;
+    }
+    return -1;
+  };
+  const int young = first_alarm(3), without = first_alarm(0);
+  CAPTURE(young, without);
+  REQUIRE(young >= 10);
+  REQUIRE(without >= 10);
+  // 4 observations and 2 confirming frames with the young span; 8 s and 2 frames without.
+  CHECK(young <= 10 + 5);
+  CHECK(without >= 10 + 9);
+  // The cost: a lasting change's edge that grows in place in every step for 6 s, top rising,
+  // passes as one too, and the standard variant keeps the alarm once the patch holds still.
+  CHECK(method3_patch_alarms(still_patch_frame, "young_span_s", 3) > 0);
 }
 
 TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow does, is no alarm",
