@@ -60,7 +60,7 @@ struct Method3Params {
   // the box then (within young_box_slack_px): a young plume grows around its first outline from
   // its first seconds, while a lasting change's edge, which the 8 s are there for, does not keep
   // growing, and a drifting shadow leaves its first outline (our choice; 0 = off). Pooled over
-  // seeds 1-4 the first alarms come ~5 frames earlier, cd +0.017 standard and +0.019 adaptive, with
+  // seeds 1-4 the first alarms come ~5 frames earlier, cd +0.016 standard and +0.018 adaptive, with
   // no added false-alarm frame (docs/EVALUATION.md).
   double young_span_s = 3, young_box_slack_px = 1;
   // A region whose box and pixel count have not changed over this many observations is a stuck
