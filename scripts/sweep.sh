@@ -38,7 +38,7 @@ for n in 3 6 9; do
   for e in 0.9 1.1 1.4; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
 done
 for n in 2 5 8; do
-  for share in 0.2 0.3; do
+  for share in 0.05 0.1 0.2 0.3; do
     for e in 0.9 1.1 1.4; do
       run m3 "confirm_frames=$n" "colour_fraction_min=$share" "energy_ratio_max=$e"
     done

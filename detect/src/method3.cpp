@@ -31,9 +31,11 @@ struct Method3Params {
   double merge_gap_px = 3;
   // Colour: the fallback smoke model of A.3 [SUG] — greyish and mid-bright: HSI saturation below
   // 0.25, |R - G| and |G - B| below 25, intensity in (80, 230); at least this fraction of the
-  // region's pixels must match: 0.2, chosen by the sweep (docs/EVALUATION.md), since haze and
-  // translucency leave many plume pixels tinted by what lies behind.
-  double colour_fraction_min = 0.2;
+  // region's pixels must match: 0.05, chosen by the sweep (docs/EVALUATION.md), since haze and
+  // translucency leave many plume pixels tinted by what lies behind (0.2 until the tenth pass,
+  // when the grid, 0.2 and 0.3 before, was extended: pooled over seeds 1-4 no false alarm comes
+  // with the lower shares, and without the clue, at 0, three times as many).
+  double colour_fraction_min = 0.05;
   double saturation_max = 0.25, channel_spread_max = 25, intensity_min = 80, intensity_max = 230;
   // Texture: e_n / e_b below this (A.1 energy decrease: 0.9; 1.4 chosen by the sweep, as for
   // Method 1's upper bound, docs/EVALUATION.md); flat backgrounds (sky, distant haze, below 16
