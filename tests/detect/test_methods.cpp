@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <map>
 #include <string>
 
 #include "expect_error.hpp"
@@ -60,6 +61,16 @@ std::unique_ptr<Detector> make(Method m, Variant v, const SceneMaps& maps = {},
   return make_detector(c, maps);
 }
 
+// A standard detector of `method` with base parameters overridden by name.
+std::unique_ptr<Detector> standard_with(Method method,
+                                        const std::map<std::string, double>& overrides) {
+  DetectorConfig c;
+  c.method = method;
+  c.variant = Variant::standard;
+  c.overrides = overrides;
+  return make_detector(c, {});
+}
+
 // Terrain seen through haze: the test texture blended towards a haze colour.
 cv::Mat hazy_background(double texture_weight, cv::Scalar haze) {
   cv::Mat bg;
@@ -85,11 +96,7 @@ struct AlarmCount {
 // growing upwards from row kBaseRow) over the scene's background.
 AlarmCount standard_alarms(Method method, const std::string& parameter, double value,
                            const PlumeScene& scene) {
-  DetectorConfig c;
-  c.method = method;
-  c.variant = Variant::standard;
-  c.overrides[parameter] = value;
-  auto d = make_detector(c, {});
+  auto d = standard_with(method, {{parameter, value}});
   AlarmCount n;
   for (int k = 0; k < scene.frames; ++k) {
     const int radius = 8 + std::max(k - 10, 0) / 2;
@@ -133,12 +140,9 @@ cv::Mat flipping_patch_frame(const cv::Mat& bg, int k) {
 // are of the rules that judge what the 8-s span sees.
 int method3_patch_alarms(cv::Mat (*frame_at)(const cv::Mat&, int), const std::string& parameter,
                          double value) {
-  DetectorConfig c;
-  c.method = Method::m3;
-  c.variant = Variant::standard;
-  c.overrides["young_span_s"] = 0;
-  c.overrides[parameter] = value;
-  auto d = make_detector(c, {});
+  std::map<std::string, double> overrides{{"young_span_s", 0}};
+  overrides[parameter] = value;
+  auto d = standard_with(Method::m3, overrides);
   const cv::Mat bg = vigil::test::textured_background(kSize);
   int alarms = 0;
   for (int k = 0; k < 40; ++k)
@@ -210,11 +214,7 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
           "[detect][m3]") {
   const cv::Mat bg = vigil::test::textured_background(kSize);
   const auto alarms = [&](double young_box_slack_px) {
-    DetectorConfig c;
-    c.method = Method::m3;
-    c.variant = Variant::standard;
-    c.overrides["young_box_slack_px"] = young_box_slack_px;
-    auto d = make_detector(c, {});
+    auto d = standard_with(Method::m3, {{"young_box_slack_px", young_box_slack_px}});
     int n = 0;
     for (int k = 0; k < 40; ++k) {
       cv::Mat frame = bg;
@@ -236,11 +236,7 @@ TEST_CASE("Method 3: a plume growing in place in every step is alarmed before it
           "[detect][m3]") {
   const cv::Mat bg = vigil::test::textured_background(kSize);
   const auto first_alarm = [&](double young_span_s) {
-    DetectorConfig c;
-    c.method = Method::m3;
-    c.variant = Variant::standard;
-    c.overrides["young_span_s"] = young_span_s;
-    auto d = make_detector(c, {});
+    auto d = standard_with(Method::m3, {{"young_span_s", young_span_s}});
     for (int k = 0; k < 40; ++k) {
       cv::Mat frame = bg;
       const int radius = 8 + std::max(k - 10, 0);  // 1 px a second, upwards from row 160
