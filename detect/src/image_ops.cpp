@@ -123,9 +123,7 @@ std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels
     merged = false;
     for (std::size_t i = 0; i < boxes.size() && !merged; ++i)
       for (std::size_t j = i + 1; j < boxes.size(); ++j) {
-        const cv::Rect grown(boxes[i].x - merge_gap_px, boxes[i].y - merge_gap_px,
-                             boxes[i].width + 2 * merge_gap_px, boxes[i].height + 2 * merge_gap_px);
-        if ((grown & boxes[j]).empty()) continue;
+        if ((grown_by(boxes[i], merge_gap_px) & boxes[j]).empty()) continue;
         boxes[i] |= boxes[j];
         boxes.erase(boxes.begin() + std::ptrdiff_t(j));
         merged = true;

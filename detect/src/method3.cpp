@@ -220,9 +220,7 @@ class Method3 final : public MethodBase {
     bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
     if (!span && p_.young_span_s > 0) {
       span = track.before(now.t_s, p_.young_span_s);
-      const int slack = int(p_.young_box_slack_px);
-      const cv::Rect around(now.bbox.x - slack, now.bbox.y - slack, now.bbox.width + 2 * slack,
-                            now.bbox.height + 2 * slack);
+      const cv::Rect around = grown_by(now.bbox, int(p_.young_box_slack_px));
       grew = span && grown == int(steps) - 1 && now.top_y() < span->top_y() &&
              (span->bbox & around) == span->bbox;
     }

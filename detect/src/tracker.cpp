@@ -1,5 +1,7 @@
 #include "vigil/detect/tracker.hpp"
 
+#include "vigil/detect/image_ops.hpp"
+
 #include <algorithm>
 
 namespace vigil::detect {
@@ -42,10 +44,7 @@ bool Track::returned(std::size_t window) const {
 }
 
 std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
-  const auto grow = [&](cv::Rect r) {
-    return cv::Rect(r.x - margin_px_, r.y - margin_px_, r.width + 2 * margin_px_,
-                    r.height + 2 * margin_px_);
-  };
+  const auto grow = [&](const cv::Rect& r) { return grown_by(r, margin_px_); };
   // Every overlapping (box, track) pair by the intersection over union of the grown boxes, the
   // best first. Our choice over the raw intersection: a scene-wide band of change that covers a
   // small plume's box overlaps it by the whole box, as the plume's own next region does, and

@@ -47,6 +47,11 @@ bool any_column_foot(const cv::Mat1b& mask, At at) {
 // the region in one run (gaps of up to max_gap_px pixels are ignored).
 int convex_lines(const cv::Mat1b& mask, int max_gap_px = 2);
 
+// A box grown by px on every side (shrunk for negative px).
+inline cv::Rect grown_by(const cv::Rect& box, int px) {
+  return {box.x - px, box.y - px, box.width + 2 * px, box.height + 2 * px};
+}
+
 struct Candidate {
   cv::Rect bbox;
   cv::Mat1b mask;  // bbox-sized, 255 inside
