@@ -4,6 +4,7 @@ add_library(vigil_detect
   src/detector.cpp
   src/params.cpp
   src/adaptation.cpp
+  src/placement.cpp
   src/image_ops.cpp
   src/background.cpp
   src/tracker.cpp

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vigil/detect/image_ops.hpp"
+#include "vigil/detect/placement.hpp"
 
 namespace vigil::detect {
 namespace {
@@ -279,10 +280,7 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   region.distance_min_m = *std::min_element(distances.begin(), distances.end());
   region.mean_fri = fri_n ? sum_fri / fri_n : 0.0;
   region.foot_fri = foot_fri(maps, region);
-  if (!maps.lat_deg.empty() && !maps.lon_deg.empty()) {
-    region.lat_deg = maps.lat_deg(lowest_v, lowest_u);
-    region.lon_deg = maps.lon_deg(lowest_v, lowest_u);
-  }
+  set_ground_point(maps, {lowest_u, lowest_v}, region);
   return true;
 }
 

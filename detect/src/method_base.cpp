@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "vigil/detect/placement.hpp"
+
 namespace vigil::detect {
 namespace {
 // Our choice: an alarm is released after this many consecutive failing frames (10 s at 1 fps).
@@ -103,6 +105,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.pixel_count = c.pixel_count;
     r.mask = std::move(c.mask);
     const bool measured = measure_region(maps_, r);
+    if (r.ground_px && (!track.lowest_ground_px || r.ground_px->y > track.lowest_ground_px->y))
+      track.lowest_ground_px = r.ground_px;
     const Candidate view{r.bbox, r.mask, r.pixel_count};
     const Verdict verdict = judge(view, track, in);
     r.stages_passed = verdict.stages;
@@ -163,6 +167,10 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.alarm = track.alarmed;
     out.regions.push_back(std::move(r));
   }
+  std::vector<std::optional<cv::Point>> track_lowest;
+  for (const Track* track : tracks)
+    track_lowest.push_back(track->lowest_ground_px);
+  place_ground_points(maps_, out.regions, track_lowest);
   return out;
 }
 

@@ -1,10 +1,14 @@
 // Reports of an evaluation: summary.json, the paper's Tables 1 and 2, observer quality graphs.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
+#include <string>
 
 #include "vigil/eval/runner.hpp"
 
@@ -19,6 +23,78 @@ double mean(const std::vector<double>& v) {
 
 json optional_json(const auto& v) {
   return v ? json(*v) : json(nullptr);
+}
+
+// Distance bands of the plume sources for Table 1 by distance, m (our choice: the paper's
+// detectors were designed for < 2 km (Method 1) and reached 4.3-9.2 km, Table 1).
+constexpr double kBandEdges_m[] = {0, 2000, 5000, 10000, INFINITY};
+constexpr std::size_t kBands = std::size(kBandEdges_m) - 1;
+
+std::string band_name(std::size_t band) {
+  const auto km = [](double m) { return std::to_string(int(m / 1000)); };
+  if (band == kBands) return "unknown";
+  if (!std::isfinite(kBandEdges_m[band + 1])) return ">= " + km(kBandEdges_m[band]) + " km";
+  return km(kBandEdges_m[band]) + "-" + km(kBandEdges_m[band + 1]) + " km";
+}
+
+std::size_t band_of(const std::optional<double>& distance_m) {
+  if (!distance_m) return kBands;
+  std::size_t band = 0;
+  while (band + 1 < kBands && *distance_m >= kBandEdges_m[band + 1])
+    ++band;
+  return band;
+}
+
+// Table 1 and cd per band of source distance: how far each method reaches.
+json bands_json(const RunOutcome& r) {
+  struct Tally {
+    std::size_t sequences = 0, detected = 0, smoke_frames = 0, detected_frames = 0;
+  };
+  std::vector<Tally> tally(kBands + 1);
+  for (const auto& s : r.sequences) {
+    if (!s.smoke) continue;
+    Tally& t = tally[band_of(s.source_distance_m)];
+    ++t.sequences;
+    t.detected += s.detected;
+    t.smoke_frames += s.smoke_frames;
+    t.detected_frames += s.detected_frames;
+  }
+  json out = json::array();
+  for (std::size_t band = 0; band <= kBands; ++band) {
+    const Tally& t = tally[band];
+    if (t.sequences == 0) continue;
+    out.push_back(
+        {{"band", band_name(band)},
+         {"sequences", t.sequences},
+         {"detected", t.detected},
+         {"smoke_frames", t.smoke_frames},
+         {"detected_frames", t.detected_frames},
+         {"cd", double(t.detected_frames) / double(std::max<std::size_t>(t.smoke_frames, 1))}});
+  }
+  return out;
+}
+
+// An alarm placed within this share of the source's distance sends a crew to the right slope
+// (our choice: at 5 km, +-1.25 km along the bearing).
+constexpr double kPlacementTolerance = 0.25;
+
+// How far the alarms' ground points lie from the plumes' sources, relative to the source's
+// distance: the median and the share within kPlacementTolerance.
+json placement_json(const RunOutcome& r) {
+  std::vector<double> errors;
+  for (const auto& s : r.sequences)
+    errors.insert(errors.end(), s.placement_errors.begin(), s.placement_errors.end());
+  if (errors.empty())
+    return {
+        {"alarm_regions", 0}, {"median_relative_error", nullptr}, {"within_25_percent", nullptr}};
+  const auto mid = errors.begin() + std::ptrdiff_t(errors.size() / 2);
+  std::nth_element(errors.begin(), mid, errors.end());
+  const double median = *mid;
+  const auto within = std::count_if(errors.begin(), errors.end(),
+                                    [](double e) { return e <= kPlacementTolerance; });
+  return {{"alarm_regions", errors.size()},
+          {"median_relative_error", median},
+          {"within_25_percent", double(within) / double(errors.size())}};
 }
 
 json run_json(const RunOutcome& r) {
@@ -36,7 +112,10 @@ json run_json(const RunOutcome& r) {
                             {"first_smoke_frame", optional_json(s.first_smoke_frame)},
                             {"first_alarm_frame", optional_json(s.first_alarm_frame)},
                             {"time_to_detection_s", optional_json(s.time_to_detection_s)},
-                            {"misplaced_alarm_frames", s.misplaced_alarms}});
+                            {"misplaced_alarm_frames", s.misplaced_alarms},
+                            {"source_distance_m", optional_json(s.source_distance_m)},
+                            {"smoke_frames", s.smoke_frames},
+                            {"detected_frames", s.detected_frames}});
   }
   return {{"method", r.method},
           {"variant", r.variant},
@@ -59,6 +138,8 @@ json run_json(const RunOutcome& r) {
             {"detected", detected},
             {"missed", with_smoke - detected},
             {"farthest_detected_m", optional_json(farthest)}}},
+          {"by_distance", bands_json(r)},
+          {"placement", placement_json(r)},
           {"per_sequence", per_sequence}};
 }
 
@@ -86,6 +167,31 @@ void write_tables(const json& summary, const std::filesystem::path& path) {
                   r["method"].get<std::string>().c_str(), r["variant"].get<std::string>().c_str(),
                   g["cd"].get<double>(), g["cr"].get<double>(), g["fa"].get<double>(),
                   g["md"].get<double>(), g["mcc"].get<double>());
+    md << line;
+  }
+  md << "\n## Table 1 by source distance\n\n| method | band | smoke sequences | detected | cd "
+        "|\n|---|---|---|---|---|\n";
+  for (const auto& r : summary["runs"])
+    for (const auto& b : r["by_distance"]) {
+      std::snprintf(line, sizeof line, "| %s - %s | %s | %zu | %zu | %.3f |\n",
+                    r["method"].get<std::string>().c_str(), r["variant"].get<std::string>().c_str(),
+                    b["band"].get<std::string>().c_str(), b["sequences"].get<std::size_t>(),
+                    b["detected"].get<std::size_t>(), b["cd"].get<double>());
+      md << line;
+    }
+  md << "\n## Where the alarms place the smoke\n\nFor each alarm region on the smoke: its ground "
+        "point's distance against the plume source's.\n\n| method | alarm regions | median "
+        "relative error | within 25 % |\n|---|---|---|---|\n";
+  for (const auto& r : summary["runs"]) {
+    const auto& p = r["placement"];
+    md << "| " << r["method"].get<std::string>() << " - " << r["variant"].get<std::string>()
+       << " | " << p["alarm_regions"] << " | ";
+    if (p["median_relative_error"].is_null()) {
+      md << "- | - |\n";
+      continue;
+    }
+    std::snprintf(line, sizeof line, "%.3f | %.3f |\n", p["median_relative_error"].get<double>(),
+                  p["within_25_percent"].get<double>());
     md << line;
   }
   md << "\n## Time to first alarm on the smoke (s)\n\n| method | sequence | seconds "

@@ -1,12 +1,24 @@
 #include "vigil/eval/runner.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace vigil::eval {
+namespace {
+
+// The placement error of each alarm region that touches the smoke and has a ground point.
+void add_placement_errors(const detect::FrameResult& result, const cv::Mat1b& near_smoke,
+                          double source_distance_m, std::vector<double>& errors) {
+  for (const auto& r : result.regions)
+    if (r.alarm && r.ground_px && cv::countNonZero(near_smoke(r.bbox) & r.mask) > 0)
+      errors.push_back(std::abs(r.ground_distance_m - source_distance_m) / source_distance_m);
+}
+
+}  // namespace
 
 RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::string& method,
                           const std::string& variant, const DetectorFactory& make_detector,
@@ -69,6 +81,8 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
             cv::Mat1b near_smoke;
             cv::dilate(truth >= 128, near_smoke, kernel);
             o.overlap = cv::countNonZero(near_smoke & detection) > 0;
+            if (f.smoke_distance_m)
+              add_placement_errors(result, near_smoke, *f.smoke_distance_m, seq.placement_errors);
           }
         }
         // Fuzzy counts with vectorised sums (equal to local_confusion(), tested): TP = sum mu over
@@ -80,6 +94,9 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
                    detected - mu_detected, mu_all - mu_detected};
         // Global measures, the image as the unit (§6).
         if (f.smoke) {
+          ++seq.smoke_frames;
+          seq.detected_frames += o.overlap;
+          if (!seq.source_distance_m) seq.source_distance_m = f.smoke_distance_m;
           (o.overlap ? part.global.tp : part.global.fn) += 1;
           if (o.alarm && !o.overlap) ++seq.misplaced_alarms;
         } else {

@@ -78,6 +78,31 @@ DetectorFactory floor_factory() {
   return [](const Dataset&) { return std::make_unique<vigil::detect::FrameDifferenceFloor>(); };
 }
 
+// Alarms on the smoke sequence's blob (frames 3-5) placed 1100 m away, a region on the smoke that
+// is not an alarm placed 9 km away, and an alarm off the smoke placed 5 km away: the fixture for
+// the placement measure.
+class PlacedAlarms : public vigil::detect::Detector {
+ public:
+  std::string name() const override { return "placed"; }
+  vigil::detect::FrameResult process(const cv::Mat&, double t_s) override {
+    vigil::detect::FrameResult out;
+    if (t_s < 3) return out;
+    const auto region = [](cv::Rect box, bool alarm, double ground_distance_m) {
+      vigil::detect::Region r;
+      r.bbox = box;
+      r.mask = cv::Mat1b(box.size(), 255);
+      r.pixel_count = box.area();
+      r.alarm = alarm;
+      r.ground_px = cv::Point(box.x, box.y + box.height - 1);
+      r.ground_distance_m = ground_distance_m;
+      return r;
+    };
+    out.regions = {region({30, 22, 5, 5}, true, 1100), region({28, 20, 4, 4}, false, 9000),
+                   region({0, 0, 4, 4}, true, 5000)};
+    return out;
+  }
+};
+
 }  // namespace
 
 TEST_CASE("a manifest round-trips", "[dataset]") {
@@ -197,6 +222,37 @@ TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
   std::ifstream tables(dir.path() / "report/tables.md");
   const std::string text((std::istreambuf_iterator<char>(tables)), {});
   CHECK_THAT(text, Catch::Contains("| floor - standard | 1 | 0 | 1500 |"));
+}
+
+TEST_CASE("the report places the alarms and bands the sequences by distance", "[runner]") {
+  vigil::test::TempDir dir;
+  const DetectorFactory placed = [](const Dataset&) { return std::make_unique<PlacedAlarms>(); };
+  const RunOutcome run =
+      run_evaluation({smoke_sequence(dir.path() / "s")}, "placed", "standard", placed, {});
+  REQUIRE(run.sequences.size() == 1);
+  const auto& s = run.sequences[0];
+  // The sources at 1000, 1500 and 2000 m against 1100 m: only the alarm on the smoke counts.
+  REQUIRE(s.placement_errors.size() == 3);
+  CHECK(s.placement_errors[0] == Approx(0.1));
+  CHECK(s.placement_errors[1] == Approx(400.0 / 1500));
+  CHECK(s.placement_errors[2] == Approx(900.0 / 2000));
+  CHECK(s.source_distance_m.value() == 1000);
+  CHECK(s.smoke_frames == 3);
+  CHECK(s.detected_frames == 3);
+  write_report({run}, dir.path() / "report");
+  const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "report/summary.json"));
+  const auto& r = summary["runs"][0];
+  CHECK(r["placement"]["alarm_regions"] == 3);
+  CHECK(r["placement"]["median_relative_error"].get<double>() == Approx(400.0 / 1500));
+  CHECK(r["placement"]["within_25_percent"].get<double>() == Approx(1.0 / 3));
+  REQUIRE(r["by_distance"].size() == 1);
+  CHECK(r["by_distance"][0]["band"] == "0-2 km");
+  CHECK(r["by_distance"][0]["detected"] == 1);
+  CHECK(r["by_distance"][0]["cd"].get<double>() == 1.0);
+  std::ifstream tables(dir.path() / "report/tables.md");
+  const std::string text((std::istreambuf_iterator<char>(tables)), {});
+  CHECK_THAT(text, Catch::Contains("| placed - standard | 0-2 km | 1 | 1 | 1.000 |"));
+  CHECK_THAT(text, Catch::Contains("| placed - standard | 3 | 0.267 | 0.333 |"));
 }
 
 TEST_CASE("a report without images with smoke still draws its graphs", "[runner]") {

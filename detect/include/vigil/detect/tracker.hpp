@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace vigil::detect {
@@ -33,6 +34,8 @@ struct Track {
   int fails = 0;   // consecutive frames in which it did not
   bool alarmed = false;
   std::deque<Observation> history;  // oldest first, at most kHistory
+  // The lowest of its regions' own ground points so far (placement.hpp).
+  std::optional<cv::Point> lowest_ground_px;
 
   static constexpr std::size_t kHistory = 32;
   // The newest observation at least window_s older than t_s; nullptr when there is none.

@@ -1,0 +1,38 @@
+#pragma once
+// Where a region's smoke rises, for the alarm an operator acts on: its ground point.
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <vector>
+
+#include "vigil/detect/detector.hpp"
+
+namespace vigil::detect {
+
+// Sets the region's ground point (Region::ground_px) to the ground pixel p of the maps, with
+// its distance and, when the maps have them, its latitude and longitude.
+void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region);
+
+// How far below a region's box (rows) and beside it (columns) the lower piece of its plume may
+// begin, px (our choice, measured on seeds 5-8, docs/DETECTORS.md "Ground point").
+inline constexpr int kPlumePieceGapPx = 24;
+
+// A plume seen in front of terrain far behind it is often segmented in pieces, and its base
+// fades from the foreground as the background learns it; the region's own lowest pixel then
+// shows the terrain behind the smoke (a 0.5 km plume's piece "at 14 km"). Two corrections, in
+// this order, each only ever moving the ground point lower in the image:
+// - The piece below. Smoke stands in front of everything it covers, so its source cannot be
+//   farther than the ground at the foot of the piece below it. Each region takes the ground
+//   point of the region whose ground point is lower and nearer, whose box begins within
+//   kPlumePieceGapPx below its box and lies within kPlumePieceGapPx beside it (the lowest
+//   such), and so on down the chain.
+// - The track's lowest. Smoke rises from a fixed source: the lowest own ground point the
+//   region's track has had (track_lowest[i] for regions[i]; empty = none kept) is taken when it
+//   lies lower still.
+// Only the ground point, its distance and position move; areas, distances and risk stay the
+// region's own, and no detection decision reads this (it runs after them).
+void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
+                         const std::vector<std::optional<cv::Point>>& track_lowest = {});
+
+}  // namespace vigil::detect

@@ -1,0 +1,95 @@
+// Where an alarm says the smoke rises: the ground point of a plume seen in pieces.
+#include <catch2/catch.hpp>
+
+#include "vigil/detect/adaptation.hpp"
+#include "vigil/detect/placement.hpp"
+
+using namespace vigil::detect;
+
+namespace {
+
+// A near ridge (rows 40 and below, 600 m) in front of land 12 km away (rows 0-39); latitude
+// grows down the rows so a moved ground point shows in it.
+SceneMaps ridge_maps() {
+  const cv::Size size(96, 96);
+  SceneMaps m;
+  m.pixel_class = cv::Mat1b(size, 0);
+  m.distance_m = cv::Mat1f(size, 12000.0f);
+  m.distance_m(cv::Rect(0, 40, 96, 56)).setTo(600.0f);
+  m.coverage_m2 = cv::Mat1f(size, 70.0f);
+  m.coverage_m2(cv::Rect(0, 40, 96, 56)).setTo(0.2f);
+  m.fri = cv::Mat1f(size, 0.6f);
+  m.lat_deg.create(size);
+  for (int v = 0; v < size.height; ++v)
+    m.lat_deg.row(v).setTo(45.0 + v * 1e-4);
+  m.lon_deg = cv::Mat1d(size, 15.0);
+  return m;
+}
+
+Region measured(const SceneMaps& maps, cv::Rect box) {
+  Region r;
+  r.bbox = box;
+  r.mask = cv::Mat1b(box.size(), 255);
+  r.pixel_count = box.area();
+  REQUIRE(measure_region(maps, r));
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("an upper piece of a plume rises where the piece below it stands", "[detect]") {
+  const SceneMaps maps = ridge_maps();
+  // The piece against the far land (rows 20-29) and the base over the ridge (rows 36-44),
+  // 6 rows apart and overlapping in columns.
+  Region upper = measured(maps, {10, 20, 6, 10});
+  const Region base = measured(maps, {12, 36, 5, 9});
+  CHECK(upper.ground_px.value() == cv::Point(10, 29));
+  CHECK(upper.ground_distance_m == 12000);
+  const double upper_area_m2 = upper.area_min_m2;
+  std::vector<Region> regions = {upper, base};
+  place_ground_points(maps, regions);
+  CHECK(regions[0].ground_px.value() == base.ground_px.value());
+  CHECK(regions[0].ground_distance_m == 600);
+  CHECK(regions[0].lat_deg.value() == Approx(45.0 + 44 * 1e-4));
+  // Only the ground point moves: the region's own area and the base stay as measured.
+  CHECK(regions[0].area_min_m2 == upper_area_m2);
+  CHECK(regions[1].ground_px.value() == base.ground_px.value());
+
+  SECTION("down a chain of pieces") {
+    SceneMaps slope = maps;
+    slope.distance_m(cv::Rect(0, 48, 96, 48)).setTo(400.0f);  // nearer still below row 48
+    std::vector<Region> chain = {measured(slope, {10, 20, 6, 10}), measured(slope, {12, 36, 5, 9}),
+                                 measured(slope, {14, 58, 4, 6})};  // beyond the upper's reach
+    place_ground_points(slope, chain);
+    CHECK(chain[0].ground_px.value() == cv::Point(14, 63));
+    CHECK(chain[1].ground_px.value() == cv::Point(14, 63));
+    CHECK(chain[1].ground_distance_m == 400);
+  }
+  SECTION("not to a region farther than the piece's foot") {
+    SceneMaps gap = maps;
+    gap.distance_m(cv::Rect(0, 36, 96, 10)).setTo(15000.0f);  // a notch to land beyond
+    std::vector<Region> notch = {measured(gap, {10, 20, 6, 10}), measured(gap, {12, 36, 5, 9})};
+    place_ground_points(gap, notch);
+    CHECK(notch[0].ground_distance_m == 12000);
+  }
+  SECTION("not to a region too far below or beside it") {
+    std::vector<Region> apart = {upper, measured(maps, {12, 60, 5, 9}),
+                                 measured(maps, {50, 36, 5, 9})};
+    place_ground_points(maps, apart);
+    CHECK(apart[0].ground_px.value() == cv::Point(10, 29));
+  }
+}
+
+TEST_CASE("a region rises where its track's lowest ground point was", "[detect]") {
+  const SceneMaps maps = ridge_maps();
+  // The base of a lasting plume has faded into the background: its region shows the far land
+  // only, while the track once reached the ridge.
+  std::vector<Region> regions = {measured(maps, {10, 20, 6, 10})};
+  place_ground_points(maps, regions, {cv::Point(12, 43)});
+  CHECK(regions[0].ground_px.value() == cv::Point(12, 43));
+  CHECK(regions[0].ground_distance_m == 600);
+  // A remembered point higher than the region's own is not taken.
+  std::vector<Region> higher = {measured(maps, {10, 20, 6, 10})};
+  place_ground_points(maps, higher, {cv::Point(12, 22)});
+  CHECK(higher[0].ground_px.value() == cv::Point(10, 29));
+}
