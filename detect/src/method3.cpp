@@ -79,9 +79,14 @@ struct Method3Params {
   double min_height_px = 3;
   // Sky candidates must touch land within this many pixels below them (smoke rises from terrain).
   double silhouette_gap_px = 3;
-  // Water candidates must stand on land: a column's lowest pixel on land itself (our choice; a
-  // gap of 3 px, as for the sky, let glitter along the shore through on seed 2, clear19).
-  double water_foot_gap_px = 0;
+  // Water candidates must stand on land: some column's lowest pixel has land within this many
+  // pixels below it, as for the sky (our choice): a shore fire's plume is seen against the lake
+  // behind it and its faint base is seldom segmented down to the shore. Until the eleventh pass
+  // 0, since 3 let glitter along a shore through (seed 2, clear19); the lift, frozen and flip
+  // rules added since reject that glitter, and 3 now finds seed 1's and seed 2's shore plumes
+  // (pooled over seeds 1-4: cd +0.016, 2 sequences, not one false-alarm frame more;
+  // docs/EVALUATION.md).
+  double water_foot_gap_px = 3;
   // Land and water regions must be brighter than the background behind them by this much on
   // average (grey levels): smoke scatters daylight and lightens the darker terrain it stands in
   // front of, while a cloud shadow creeping along a valley darkens it (our choice; the
@@ -112,6 +117,7 @@ struct Method3Params {
     t.add("young_span_s", &young_span_s);
     t.add("young_box_slack_px", &young_box_slack_px);
     t.add("min_height_px", &min_height_px);
+    t.add("water_foot_gap_px", &water_foot_gap_px);
     t.add("frozen_steps", &frozen_steps);
     t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);

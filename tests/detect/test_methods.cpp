@@ -201,11 +201,16 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
   auto on_shore = make(Method::m3, Variant::adaptive, shore);
   CHECK(run(*on_shore, 40, 0.65).alarm_on_plume);
-  // ... but not when the land begins a few pixels below it: glitter along a shore is not smoke.
+  // The context rule alone: the plume also passes when the land begins within 3 px below its
+  // foot (its faint base is seldom segmented down to the shore) ...
+  AdaptationSwitches context_only = AdaptationSwitches::none();
+  auto near_shore = flat_maps(kSize, 2.0);
+  near_shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow + 5)).setTo(3);
+  auto above_shore = make(Method::m3, Variant::adaptive, near_shore, context_only);
+  CHECK(run(*above_shore, 40, 0.65).alarm_on_plume);
+  // ... but not when the land begins farther below it: glitter along a shore is not smoke.
   auto off_shore = flat_maps(kSize, 2.0);
-  off_shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow + 4)).setTo(3);
-  off_shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow + 4)).setTo(0.0f);
-  AdaptationSwitches context_only = AdaptationSwitches::none();  // the context rule alone
+  off_shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow + 8)).setTo(3);
   auto on_water_near_shore = make(Method::m3, Variant::adaptive, off_shore, context_only);
   CHECK(run(*on_water_near_shore, 40, 0.65).alarm_frames == 0);
 }
