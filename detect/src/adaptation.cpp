@@ -14,7 +14,7 @@
 namespace vigil::detect {
 namespace {
 
-constexpr std::uint8_t kTerrain = 0, kSky = 1, kBeyond = 2, kWater = 3;
+constexpr std::uint8_t kTerrain = pixel_class::terrain, kWater = pixel_class::water;
 
 bool has_ground(std::uint8_t c) {
   return c == kTerrain || c == kWater;

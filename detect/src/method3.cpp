@@ -141,7 +141,9 @@ class Method3 final : public MethodBase {
       for (int v = 0; v < context_.rows; ++v)
         for (int u = 0; u < context_.cols; ++u) {
           const std::uint8_t c = maps.pixel_class(v, u);
-          context_(v, u) = c == 0 ? kLand : c == 3 ? kWater : kSky;
+          context_(v, u) = c == pixel_class::terrain ? kLand
+                           : c == pixel_class::water ? kWater
+                                                     : kSky;
         }
     }
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 
 namespace vigil::detect {
@@ -10,6 +11,34 @@ namespace {
 // Columns between two boxes (0 when they overlap in x).
 int column_gap_px(const cv::Rect& a, const cv::Rect& b) {
   return std::max({0, b.x - (a.x + a.width), a.x - (b.x + b.width)});
+}
+
+// Fire does not burn on water: a ground point there moves down its column to the first terrain
+// pixel within kPlumePieceGapPx, the shore a shore fire's plume rises from (seen against the
+// lake behind it, Method 3's water context).
+cv::Point onto_land(const SceneMaps& maps, cv::Point p) {
+  if (maps.pixel_class(p.y, p.x) != pixel_class::water) return p;
+  const int last_v = std::min(p.y + kPlumePieceGapPx, maps.pixel_class.rows - 1);
+  for (int v = p.y + 1; v <= last_v; ++v) {
+    const std::uint8_t c = maps.pixel_class(v, p.x);
+    if (c == pixel_class::terrain) return {p.x, v};
+    if (c != pixel_class::water) break;
+  }
+  return p;
+}
+
+// Whether more of the region's pixels show water than land: glitter, which sparkles on the
+// water next to a shore plume, not a lower piece of it.
+bool mostly_water(const SceneMaps& maps, const Region& region) {
+  int water = 0, land = 0;
+  for (int y = 0; y < region.mask.rows; ++y)
+    for (int x = 0; x < region.mask.cols; ++x) {
+      if (!region.mask(y, x)) continue;
+      const std::uint8_t c = maps.pixel_class(region.bbox.y + y, region.bbox.x + x);
+      water += c == pixel_class::water;
+      land += c == pixel_class::terrain;
+    }
+  return water > land;
 }
 
 }  // namespace
@@ -28,31 +57,42 @@ void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
   if (maps.empty()) return;
   // The regions' own ground points: each chain follows these, not the ones already moved.
   std::vector<std::optional<cv::Point>> own(regions.size());
-  for (std::size_t i = 0; i < regions.size(); ++i)
+  std::vector<bool> on_water(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i) {
     own[i] = regions[i].ground_px;
+    on_water[i] = own[i] && mostly_water(maps, regions[i]);
+  }
   const auto distance_at = [&](cv::Point p) { return maps.distance_m(p.y, p.x); };
+  // The region whose ground point is the next lower and nearer piece of region at's plume.
+  const auto piece_below = [&](std::size_t at) {
+    const cv::Rect& box = regions[at].bbox;
+    std::optional<std::size_t> below;
+    for (std::size_t j = 0; j < regions.size(); ++j) {
+      if (j == at || !own[j] || on_water[j]) continue;
+      const cv::Rect& other = regions[j].bbox;
+      if (own[j]->y <= own[at]->y || other.y > box.y + box.height - 1 + kPlumePieceGapPx ||
+          column_gap_px(box, other) > kPlumePieceGapPx ||
+          !(distance_at(*own[j]) < distance_at(*own[at])))
+        continue;
+      if (!below || own[j]->y > own[*below]->y) below = j;
+    }
+    return below;
+  };
   for (std::size_t i = 0; i < regions.size(); ++i) {
     if (!own[i]) continue;
-    std::size_t at = i;
-    // Each step goes to a strictly lower ground point, so the chain ends.
-    for (;;) {
-      const cv::Rect& box = regions[at].bbox;
-      std::optional<std::size_t> below;
-      for (std::size_t j = 0; j < regions.size(); ++j) {
-        if (j == at || !own[j]) continue;
-        const cv::Rect& other = regions[j].bbox;
-        if (own[j]->y <= own[at]->y || other.y > box.y + box.height - 1 + kPlumePieceGapPx ||
-            column_gap_px(box, other) > kPlumePieceGapPx ||
-            !(distance_at(*own[j]) < distance_at(*own[at])))
-          continue;
-        if (!below || own[j]->y > own[*below]->y) below = j;
-      }
-      if (!below) break;
-      at = *below;
+    cv::Point ground = *own[i];
+    // A region seen against the lake rises from the shore below it (onto_land), not from a
+    // piece or an earlier foot, which glitter next to it would lend it.
+    if (!on_water[i]) {
+      std::size_t at = i;
+      // Each step goes to a strictly lower ground point, so the chain ends.
+      while (const auto below = piece_below(at))
+        at = *below;
+      ground = *own[at];
+      if (i < track_lowest.size() && track_lowest[i] && track_lowest[i]->y > ground.y)
+        ground = *track_lowest[i];
     }
-    cv::Point ground = *own[at];
-    if (i < track_lowest.size() && track_lowest[i] && track_lowest[i]->y > ground.y)
-      ground = *track_lowest[i];
+    ground = onto_land(maps, ground);
     if (ground != *own[i]) set_ground_point(maps, ground, regions[i]);
   }
 }

@@ -93,3 +93,23 @@ TEST_CASE("a region rises where its track's lowest ground point was", "[detect]"
   place_ground_points(maps, higher, {cv::Point(12, 22)});
   CHECK(higher[0].ground_px.value() == cv::Point(10, 29));
 }
+
+TEST_CASE("a region on the lake rises from the shore below it", "[detect]") {
+  // A lake (rows 0-39) behind the shore, the land from row 40 down.
+  SceneMaps maps = ridge_maps();
+  maps.pixel_class(cv::Rect(0, 0, 96, 40)).setTo(pixel_class::water);
+  std::vector<Region> regions = {measured(maps, {10, 20, 6, 17})};  // rows 20-36, on the lake
+  CHECK(regions[0].ground_px.value() == cv::Point(10, 36));
+  place_ground_points(maps, regions);
+  CHECK(regions[0].ground_px.value() == cv::Point(10, 40));
+  CHECK(regions[0].ground_distance_m == 600);
+  // Glitter beside it on the water, reaching the land, lends it no foot.
+  std::vector<Region> with_glitter = {measured(maps, {10, 20, 6, 17}),
+                                      measured(maps, {14, 30, 7, 12})};  // rows 30-41
+  place_ground_points(maps, with_glitter, {cv::Point(12, 45)});
+  CHECK(with_glitter[0].ground_px.value() == cv::Point(10, 40));
+  // Farther out on the lake than a plume's pieces reach, it stays where it is.
+  std::vector<Region> far_out = {measured(maps, {10, 2, 6, 10})};  // rows 2-11
+  place_ground_points(maps, far_out);
+  CHECK(far_out[0].ground_px.value() == cv::Point(10, 11));
+}

@@ -12,9 +12,14 @@
 
 namespace vigil::detect {
 
+// The values of SceneMaps::pixel_class (maps::PixelClass).
+namespace pixel_class {
+inline constexpr std::uint8_t terrain = 0, sky = 1, beyond = 2, water = 3;
+}  // namespace pixel_class
+
 // Per-pixel maps of the preset the frames come from (all optional: empty Mats when unknown).
 struct SceneMaps {
-  cv::Mat1b pixel_class;  // 0 terrain, 1 sky, 2 beyond, 3 water (maps::PixelClass)
+  cv::Mat1b pixel_class;  // a pixel_class:: value per pixel
   cv::Mat1f distance_m;   // NaN without ground point
   cv::Mat1f coverage_m2;  // m^2 per pixel, NaN without ground point
   cv::Mat1f fri;          // fire risk index 0..1, NaN without ground point

@@ -20,16 +20,21 @@ inline constexpr int kPlumePieceGapPx = 24;
 
 // A plume seen in front of terrain far behind it is often segmented in pieces, and its base
 // fades from the foreground as the background learns it; the region's own lowest pixel then
-// shows the terrain behind the smoke (a 0.5 km plume's piece "at 14 km"). Two corrections, in
+// shows the terrain behind the smoke (a 0.5 km plume's piece "at 14 km"). Three corrections, in
 // this order, each only ever moving the ground point lower in the image:
 // - The piece below. Smoke stands in front of everything it covers, so its source cannot be
 //   farther than the ground at the foot of the piece below it. Each region takes the ground
 //   point of the region whose ground point is lower and nearer, whose box begins within
 //   kPlumePieceGapPx below its box and lies within kPlumePieceGapPx beside it (the lowest
-//   such), and so on down the chain.
+//   such), and so on down the chain. Regions mostly on water are no such piece: glitter
+//   sparkles next to a shore fire's plume.
 // - The track's lowest. Smoke rises from a fixed source: the lowest own ground point the
 //   region's track has had (track_lowest[i] for regions[i]; empty = none kept) is taken when it
 //   lies lower still.
+// - The shore. Fire does not burn on water: a ground point on water moves down its column to
+//   the first terrain pixel within kPlumePieceGapPx. A region mostly on water (a shore fire's
+//   plume seen against the lake behind it) takes this one alone: glitter next to it would lend
+//   it a piece or an earlier foot on the near land.
 // Only the ground point, its distance and position move; areas, distances and risk stay the
 // region's own, and no detection decision reads this (it runs after them).
 void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
