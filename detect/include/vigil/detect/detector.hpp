@@ -38,10 +38,10 @@ struct Region {
   double area_min_m2 = 0;  // the paper's min coverage x pixel count (§5)
   double area_sum_m2 = 0;  // sum of the pixels' coverages
   double distance_min_m = 0, distance_median_m = 0;
-  // Where the smoke rises: the region's lowest ground pixel, or, when the region is an upper
-  // piece of a plume whose lower piece is another region, that one's (place_ground_points,
-  // placement.hpp). Image position, its distance from the camera and its latitude / longitude;
-  // empty for an all-sky region.
+  // Where the smoke rises: the region's lowest ground pixel, corrected for plumes seen in pieces,
+  // bases faded into the background and fires on a shore (place_ground_points, placement.hpp).
+  // Image position, its distance from the camera and its latitude / longitude; empty for an
+  // all-sky region.
   std::optional<cv::Point> ground_px;
   double ground_distance_m = 0;
   std::optional<double> lat_deg, lon_deg;

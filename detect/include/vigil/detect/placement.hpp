@@ -15,7 +15,7 @@ namespace vigil::detect {
 void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region);
 
 // How far below a region's box (rows) and beside it (columns) the lower piece of its plume may
-// begin, px (our choice, measured on seeds 5-8, docs/DETECTORS.md "Ground point").
+// begin, px (our choice, measured on seeds 1-8, docs/DETECTORS.md "Ground point").
 inline constexpr int kPlumePieceGapPx = 24;
 
 // A plume seen in front of terrain far behind it is often segmented in pieces, and its base
