@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
 # The documented parameter sweep of the standard variants (docs/EVALUATION.md): for each method,
 # a grid over its sensitivity parameters, scored on a suite by global MCC; prints the table and
-# the best setting per method. Usage: scripts/sweep.sh SUITE_DIR OUT_DIR
+# the best setting per method. Usage: scripts/sweep.sh SUITE_DIR OUT_DIR [MORE_SUITE_DIR ...]
+# With more suites every setting is scored on all of them pooled (one `vigil eval` with a
+# --dataset each), so a parameter is not chosen on a suite where it raises no false alarm.
+# SWEEP_METHODS (default "m1 m3 m2") picks the grids to run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 vigil="${VIGIL_BUILD_DIR:-$root/build}/host/vigil"
-suite="$1"
+if [ $# -lt 2 ]; then
+  echo "usage: scripts/sweep.sh SUITE_DIR OUT_DIR [MORE_SUITE_DIR ...]" >&2
+  exit 2
+fi
+datasets=(--dataset "$1")
 out="$2"
+shift 2
+for more in "$@"; do datasets+=(--dataset "$more"); done
+methods="${SWEEP_METHODS:-m1 m3 m2}"
 mkdir -p "$out"
 table="$out/sweep.csv"
 echo "method,setting,cd,fa,mcc" >"$table"
@@ -20,7 +30,7 @@ run() {  # method, then NAME=VALUE settings
     sets+=(--set "$s")
     name="$name-$s"
   done
-  "$vigil" eval --dataset "$suite" --method "$method" --variant standard "${sets[@]}" \
+  "$vigil" eval "${datasets[@]}" --method "$method" --variant standard "${sets[@]}" \
     --out "$out/$name" >/dev/null
   python3 - "$out/$name/summary.json" "$method" "$*" >>"$table" <<'PY'
 import json, sys
@@ -34,22 +44,31 @@ PY
 # at any confirmation) and the upper bound of its wavelet energy ratio. Method 3: the frames
 # that confirm, the share of pixels of smoke colour and the bound of its texture ratio.
 # Method 2: the blue rise over its reference.
-for n in 3 6 9; do
-  for e in 0.9 1.1 1.4; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
-done
-for n in 2 5 8; do
-  for share in 0.05 0.1 0.2 0.3; do
-    for e in 0.9 1.1 1.4; do
-      run m3 "confirm_frames=$n" "colour_fraction_min=$share" "energy_ratio_max=$e"
+sweeps() { [[ " $methods " == *" $1 "* ]]; }
+if sweeps m1; then
+  for n in 3 6 9; do
+    for e in 0.9 1.1 1.4; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
+  done
+fi
+if sweeps m3; then
+  for n in 2 5 8; do
+    for share in 0.05 0.1 0.2 0.3; do
+      for e in 0.9 1.1 1.4; do
+        run m3 "confirm_frames=$n" "colour_fraction_min=$share" "energy_ratio_max=$e"
+      done
     done
   done
-done
-for b in 4 6 8; do run m2 "blue_rise=$b"; done
+fi
+if sweeps m2; then
+  for b in 4 6 8; do run m2 "blue_rise=$b"; done
+fi
 # Method 3's slow motion, at the settings above: the weight of the running mean of its input
 # (0 = the frames themselves) and the floor of the Collins threshold (grey levels).
-for a in 0 0.5 0.7 0.8; do
-  for t in 2 2.5 3; do run m3 "input_alpha=$a" "t_min=$t"; done
-done
+if sweeps m3; then
+  for a in 0 0.5 0.7 0.8; do
+    for t in 2 2.5 3; do run m3 "input_alpha=$a" "t_min=$t"; done
+  done
+fi
 
 column -s, -t "$table"
 echo "best per method (global MCC; settings within 0.005 of the best count as tied, and of those"
