@@ -78,17 +78,33 @@ void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
     }
     return below;
   };
+  // Where each region's chain ends, once known: chains share their tails, so a frame of many
+  // regions costs one search per region, not one per step.
+  std::vector<std::optional<std::size_t>> chain_end(regions.size());
+  const auto end_of_chain = [&](std::size_t from) {
+    std::vector<std::size_t> path;
+    std::size_t at = from;
+    // Each step goes to a strictly lower ground point, so the chain ends.
+    while (!chain_end[at]) {
+      path.push_back(at);
+      const auto below = piece_below(at);
+      if (!below) {
+        chain_end[at] = at;
+        break;
+      }
+      at = *below;
+    }
+    for (const std::size_t p : path)
+      chain_end[p] = chain_end[at];
+    return *chain_end[from];
+  };
   for (std::size_t i = 0; i < regions.size(); ++i) {
     if (!own[i]) continue;
     cv::Point ground = *own[i];
     // A region seen against the lake rises from the shore below it (onto_land), not from a
     // piece or an earlier foot, which glitter next to it would lend it.
     if (!on_water[i]) {
-      std::size_t at = i;
-      // Each step goes to a strictly lower ground point, so the chain ends.
-      while (const auto below = piece_below(at))
-        at = *below;
-      ground = *own[at];
+      ground = *own[end_of_chain(i)];
       if (i < track_lowest.size() && track_lowest[i] && track_lowest[i]->y > ground.y)
         ground = *track_lowest[i];
     }
