@@ -32,7 +32,7 @@ struct SequenceOutcome {
   std::optional<double> farthest_detected_m;
   std::size_t misplaced_alarms = 0;  // smoke frames whose alarms all miss the smoke
   std::size_t smoke_frames = 0, detected_frames = 0;  // the sequence's TP + FN and TP
-  std::optional<double> source_distance_m;            // the plume's, from its first smoke frame
+  std::optional<double> source_distance_m;  // the plume's: the first smoke frame's that has one
   // For each alarm region on the smoke with a ground point: |its ground point's distance - the
   // source's| / the source's (where the alarm tells operators the smoke rises).
   std::vector<double> placement_errors;
