@@ -14,10 +14,8 @@
 namespace vigil::detect {
 namespace {
 
-constexpr std::uint8_t kTerrain = pixel_class::terrain, kWater = pixel_class::water;
-
 bool has_ground(std::uint8_t c) {
-  return c == kTerrain || c == kWater;
+  return c == pixel_class::terrain || c == pixel_class::water;
 }
 
 std::string at(int u, int v) {
@@ -76,7 +74,7 @@ cv::Mat1b map_edges(const SceneMaps& maps, const cv::Mat1f& log_distance, double
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
       const std::uint8_t c = maps.pixel_class(v, u);
-      surface(v, u) = c == kWater ? 2 : has_ground(c) ? 0 : 1;
+      surface(v, u) = c == pixel_class::water ? 2 : has_ground(c) ? 0 : 1;
     }
   // Max minus min over the window, by a dilation and an erosion.
   const cv::Mat window =
@@ -111,7 +109,8 @@ void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
   for (int v = 0; v < frame_size.height; ++v)
     for (int u = 0; u < frame_size.width; ++u) {
       const std::uint8_t c = maps.pixel_class(v, u);
-      if (c > kWater) throw std::invalid_argument("maps: unknown pixel class" + at(u, v));
+      if (c > pixel_class::water)
+        throw std::invalid_argument("maps: unknown pixel class" + at(u, v));
       const float d = maps.distance_m(v, u), a = maps.coverage_m2(v, u);
       if (a < 0) throw std::invalid_argument("maps: negative coverage" + at(u, v));
       if (has_ground(c) && !(std::isfinite(a) && a > 0))
