@@ -47,7 +47,7 @@ PY
 sweeps() { [[ " $methods " == *" $1 "* ]]; }
 if sweeps m1; then
   for n in 3 6 9; do
-    for e in 0.9 1.1 1.4; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
+    for e in 0.9 1.1 1.4 1.8; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
   done
 fi
 if sweeps m3; then
@@ -67,6 +67,13 @@ fi
 if sweeps m3; then
   for a in 0 0.5 0.7 0.8; do
     for t in 2 2.5 3; do run m3 "input_alpha=$a" "t_min=$t"; done
+  done
+  # One step beyond each edge the grids above chose, at their choice (twelfth pass, pooled over
+  # seeds 1-4: the confirmation, colour share, energy bound and floor all lay on an edge), and
+  # the energy bound taken away (100: no region's texture rises that much).
+  for s in confirm_frames=1 confirm_frames=3 colour_fraction_min=0.02 energy_ratio_max=1.8 \
+    energy_ratio_max=2.5 energy_ratio_max=4 energy_ratio_max=100 t_min=1.5; do
+    run m3 "$s"
   done
 fi
 

@@ -21,11 +21,12 @@ struct Method1Params {
   // Step 2: smoke lowers the region's high-frequency energy against the background's, but does
   // not erase it (an opaque object does): low < e_n / e_b < high. ALGORITHMS.md A.1 [SUG] gives
   // 0.4-0.9; our lower bound is 0.15 because JPEG and haze already smooth distant texture. The
-  // upper bound 1.4 was chosen by the sweep (docs/EVALUATION.md): the suite's young plumes are
-  // a few pixels wide, and their own edges and turbulence raise the energy of the region more
-  // than their translucency lowers it, so the clue keeps only rejecting regions whose texture
-  // rises sharply (edges shifted in, objects moving across texture).
-  double energy_ratio_low = 0.15, energy_ratio_high = 1.4;
+  // upper bound 1.8 was chosen by the sweep pooled over seeds 1-4 (docs/EVALUATION.md): the
+  // suite's young plumes are a few pixels wide, and their own edges and turbulence raise the
+  // energy of the region more than their translucency lowers it, so the clue keeps only rejecting
+  // regions whose texture rises sharply (edges shifted in, objects moving across texture). The
+  // grid stops below 2 (our choice): a bound that lets the texture double no longer tests it.
+  double energy_ratio_low = 0.15, energy_ratio_high = 1.8;
   // Below this background energy per 2x2 block (grey^2) the region is flat (sky, distant haze):
   // the clue is undecided and counts half. Our choice: on the suite's hazy far terrain (~10 per
   // block) a plume's own structure raises the energy, which says nothing about translucency.
@@ -37,15 +38,16 @@ struct Method1Params {
   // Step 5: at least this many of the 10 lines cross the region once.
   double convex_lines_min = 7;
   // Decision: weights motion 1, energy 2, chroma 1, flicker 1, convexity 1 (A.1 [SUG]); an alarm
-  // needs the vote on `confirm_frames` consecutive frames: 3, chosen by the sweep of the standard
-  // variant on the suite (docs/EVALUATION.md; A.1 suggests ~5 at 1 fps).
+  // needs the vote on `confirm_frames` consecutive frames: 6, chosen by the sweep of the standard
+  // variant pooled over seeds 1-4 (docs/EVALUATION.md; A.1 suggests ~5 at 1 fps; seed 1 alone
+  // chose 3, which on the four seeds raises half again as many false alarms).
   double vote_min = 4;
   // And a veto: the region must lighten what lies behind it by more than this on average (grey
   // levels), as Method 3's land regions must (its comment gives why). Method 1 has no context to
   // exempt the sky with; no smoke region of the suite was darker than the sky behind it (cd
   // unchanged pooled over four seeds, fa 0.241 -> 0.196 standard, 0.068 -> 0.031 adaptive).
   double lift_min_grey = 0;
-  double confirm_frames = 3;
+  double confirm_frames = 6;
 
   ParamTable table() {
     ParamTable t;

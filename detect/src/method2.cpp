@@ -18,9 +18,9 @@ struct Method2Params {
   // frames a plume at 10 km is only a few pixels wide and larger bins dilute it below the noise.
   double bin_px = 4;
   double reference_alpha = 0.95;  // reference update per evaluation, inactive bins only (A.2)
-  // Active: the bin's blue mean above the reference by this many grey levels; 6, chosen by the
-  // sweep (docs/EVALUATION.md; A.2 suggests 6).
-  double blue_rise_grey = 6;
+  // Active: the bin's blue mean above the reference by this many grey levels; 4, chosen by the
+  // sweep pooled over seeds 1-4 (docs/EVALUATION.md; A.2 suggests 6, which seed 1 alone chose).
+  double blue_rise_grey = 4;
   double persistence_s = 5;  // a bin must stay active this long (A.2: P = 5 s)
   // Growth between an evaluation and the one growth_window_s earlier: 0 <= dA <= 50 % + 2 bins.
   double growth_window_s = 5, growth_fraction_max = 0.5, growth_bins_extra = 2;

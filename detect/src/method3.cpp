@@ -21,27 +21,31 @@ enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 struct Method3Params {
   CollinsParams background{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};  // A.3: slow background
   // Slow motion (A.3 step 2) on a running mean of the frames, M_n = a M_n-1 + (1 - a) I_n, not on
-  // the frames themselves: sensor and JPEG noise, which changes every frame, falls ~1.7x at
-  // a = 0.5, while smoke, which changes over seconds, passes (a 1.4-s time constant at 1 fps).
-  // The Collins thresholds settle lower, and their floor (t_min) comes down with them. Both
-  // chosen by the sweep of the standard variant (docs/EVALUATION.md): a 0.5, t_min 2 grey;
-  // without the mean (a 0) the sweep keeps A.1's floor of 3.
-  double input_alpha = 0.5;
+  // the frames themselves: sensor and JPEG noise, which changes every frame, falls ~2.4x at
+  // a = 0.7 (sqrt((1 + a) / (1 - a))), while smoke, which changes over seconds, passes (a 2.8-s
+  // time constant at 1 fps). The Collins thresholds settle lower, and their floor (t_min) comes
+  // down with them. Both chosen by the sweep of the standard variant pooled over seeds 1-4
+  // (docs/EVALUATION.md): a 0.7, t_min 2 grey (seed 1 alone chose a 0.5); without the mean
+  // (a 0) the sweep keeps A.1's floor of 3.
+  double input_alpha = 0.7;
   double min_pixels = 6;
   double merge_gap_px = 3;
   // Colour: the fallback smoke model of A.3 [SUG] — greyish and mid-bright: HSI saturation below
   // 0.25, |R - G| and |G - B| below 25, intensity in (80, 230); at least this fraction of the
-  // region's pixels must match: 0.05, chosen by the sweep (docs/EVALUATION.md), since haze and
-  // translucency leave many plume pixels tinted by what lies behind (0.2 until the tenth pass,
-  // when the grid, 0.2 and 0.3 before, was extended: pooled over seeds 1-4 no false alarm comes
-  // with the lower shares, and without the clue, at 0, three times as many).
-  double colour_fraction_min = 0.05;
+  // region's pixels must match: 0.02, chosen by the sweep pooled over seeds 1-4
+  // (docs/EVALUATION.md; tied with 0.05 and more cd), since haze and translucency leave most plume
+  // pixels tinted by what lies behind (0.2 until the tenth pass, 0.05 until the twelfth). A few
+  // matching pixels still tell smoke from what has none: without the clue, at 0, the tenth pass
+  // saw three times the false alarms.
+  double colour_fraction_min = 0.02;
   double saturation_max = 0.25, channel_spread_max = 25, intensity_min = 80, intensity_max = 230;
-  // Texture: e_n / e_b below this (A.1 energy decrease: 0.9; 1.4 chosen by the sweep, as for
-  // Method 1's upper bound, docs/EVALUATION.md); flat backgrounds (sky, distant haze, below 16
-  // grey^2 per 2x2 block as in Method 1) are undecided and pass, as the texture clue carries no
-  // information there.
-  double energy_ratio_max = 1.4, energy_floor_per_block = 16.0;
+  // Texture: e_n / e_b below this (A.1 energy decrease: 0.9). 1.8 by the sweep pooled over seeds
+  // 1-4 (docs/EVALUATION.md) and our choice among its ties: 2.5, 4 and no bound score within
+  // its tie margin (MCC 0.548-0.549 against 0.545), but a bound above 2 lets a region's texture
+  // double and no longer tests what the clue is for. Flat backgrounds (sky, distant haze, below
+  // 16 grey^2 per 2x2 block as in Method 1) are undecided and pass, as the texture clue carries
+  // no information there.
+  double energy_ratio_max = 1.8, energy_floor_per_block = 16.0;
   // Dynamics over the last observations: area not shrinking below 90 % in at least 3 of the last
   // 4 steps, centroid not sinking by more than 2 px, top not sinking by more than 1 px.
   double dynamics_steps = 4, dynamics_growing_min = 3;
@@ -99,7 +103,8 @@ struct Method3Params {
   // sky ends after this many pixels down a column that are neither.
   double sky_blue_margin = 8, cloud_brightness_min = 170, cloud_spread_max = 30;
   double sky_end_px = 3, segmentation_period_s = 60;
-  // Consecutive passing frames that raise the alarm: 2, chosen by the sweep (docs/EVALUATION.md).
+  // Consecutive passing frames that raise the alarm: 2, chosen by the sweep (docs/EVALUATION.md;
+  // pooled over seeds 1-4, 1 raises four times the false alarms and 3 loses cd).
   double confirm_frames = 2;
 
   ParamTable table() {

@@ -53,11 +53,13 @@ Outcome run(Detector& detector, int frames, double opacity, bool plume = true,
 }
 
 std::unique_ptr<Detector> make(Method m, Variant v, const SceneMaps& maps = {},
-                               AdaptationSwitches on = {}) {
+                               AdaptationSwitches on = {},
+                               const std::map<std::string, double>& overrides = {}) {
   DetectorConfig c;
   c.method = m;
   c.variant = v;
   c.adaptations = on;
+  c.overrides = overrides;
   return make_detector(c, maps);
 }
 
@@ -137,10 +139,12 @@ cv::Mat flipping_patch_frame(const cv::Mat& bg, int k) {
 // Alarm frames of Method 3 standard, one parameter overridden, over 40 frames of a patch scene.
 // The young span is off: growing in every step for 6 s with its top rising, the patch is a young
 // plume to it (the test "... before its track is 8 s old" shows what that costs); these tests
-// are of the rules that judge what the 8-s span sees.
+// are of the rules that judge what the 8-s span sees. The running mean of the input is 0.5: at
+// the default 0.7 the flipping patch raises no alarm with the flip rule off either, and the test
+// would not show what the rule does.
 int method3_patch_alarms(cv::Mat (*frame_at)(const cv::Mat&, int), const std::string& parameter,
                          double value) {
-  std::map<std::string, double> overrides{{"young_span_s", 0}};
+  std::map<std::string, double> overrides{{"young_span_s", 0}, {"input_alpha", 0.5}};
   overrides[parameter] = value;
   auto d = standard_with(Method::m3, overrides);
   const cv::Mat bg = vigil::test::textured_background(kSize);
@@ -202,16 +206,20 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   auto on_shore = make(Method::m3, Variant::adaptive, shore);
   CHECK(run(*on_shore, 40, 0.65).alarm_on_plume);
   // The context rule alone: the plume also passes when the land begins within 3 px below its
-  // foot (its faint base is seldom segmented down to the shore) ...
+  // foot (its faint base is seldom segmented down to the shore) ... With the running mean at
+  // 0.5: at the default 0.7 this fast-growing test plume does not pass on the context rule alone
+  // at either offset (the whole adaptive variant above does), and the offsets show the gap at 0.5.
   AdaptationSwitches context_only = AdaptationSwitches::none();
+  const std::map<std::string, double> quick_mean{{"input_alpha", 0.5}};
   auto near_shore = flat_maps(kSize, 2.0);
   near_shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow + 5)).setTo(3);
-  auto above_shore = make(Method::m3, Variant::adaptive, near_shore, context_only);
+  auto above_shore = make(Method::m3, Variant::adaptive, near_shore, context_only, quick_mean);
   CHECK(run(*above_shore, 40, 0.65).alarm_on_plume);
   // ... but not when the land begins farther below it: glitter along a shore is not smoke.
   auto off_shore = flat_maps(kSize, 2.0);
   off_shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow + 8)).setTo(3);
-  auto on_water_near_shore = make(Method::m3, Variant::adaptive, off_shore, context_only);
+  auto on_water_near_shore =
+      make(Method::m3, Variant::adaptive, off_shore, context_only, quick_mean);
   CHECK(run(*on_water_near_shore, 40, 0.65).alarm_frames == 0);
 }
 
@@ -532,7 +540,8 @@ TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no co
   const cv::Mat bg = vigil::test::textured_background(kSize);
   const cv::Point source(60, 145);
   auto plume_alarms = [&](auto patch_rise_grey) {
-    auto d = make(Method::m2, Variant::adaptive, flat_maps(kSize, 2.0));
+    // The steps below are written for a base threshold of 6 grey (A.2's; the sweep's is 4).
+    auto d = make(Method::m2, Variant::adaptive, flat_maps(kSize, 2.0), {}, {{"blue_rise", 6}});
     int alarms = 0;
     for (int k = 0; k < 40; ++k) {
       cv::Mat frame = bg.clone();
@@ -557,8 +566,8 @@ TEST_CASE("Method 2 adaptive: bins only the lowered far thresholds see add no co
 TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw frames hide in noise",
           "[detect][m3]") {
   // Sensor noise of 8 grey: on the raw frames the Collins threshold settles near 5 x its mean
-  // deviation, above the faint plume's contrast (0.15 x 65 grey); on the running mean (a = 0.5,
-  // the default) the noise falls ~1.7x and the threshold with it. A static scene stays quiet either
+  // deviation, above the faint plume's contrast (0.15 x 65 grey); on the running mean (a = 0.7,
+  // the default) the noise falls ~2.4x and the threshold with it. A static scene stays quiet either
   // way. The background: far terrain seen through grey haze.
   const cv::Mat bg = hazy_background(0.4, cv::Scalar(140, 140, 140));
   auto alarms = [&](double input_alpha, double opacity) {
@@ -567,8 +576,8 @@ TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw fra
     const AlarmCount n = standard_alarms(Method::m3, "input_alpha", input_alpha, scene);
     return opacity > 0 ? n.on_source : n.anywhere;
   };
-  CHECK(alarms(0.5, 0.15) >= 30);  // of the 50 frames with the plume
+  CHECK(alarms(0.7, 0.15) >= 30);  // of the 50 frames with the plume
   CHECK(alarms(0.0, 0.15) <= 10);
-  CHECK(alarms(0.5, 0.0) == 0);
+  CHECK(alarms(0.7, 0.0) == 0);
   CHECK(alarms(0.0, 0.0) == 0);
 }
