@@ -2,7 +2,8 @@
 # Reproduces docs/EVALUATION.md: the standard suite (seed 1, with the sequences on the shared SRTM
 # tile when it is present), the three methods standard and adaptive, and the ablation.
 # Usage: scripts/evaluation.sh [OUT_DIR] [SEED]      (about 15 minutes on 2 cores)
-# The parameter sweep that chose the standard variants' parameters: scripts/sweep.sh OUT/suite OUT/sweep
+# The parameter sweep that chose the standard variants' parameters, pooled over seeds 1-4:
+# scripts/seeds.sh S, then scripts/sweep.sh S/seed1 OUT S/seed2 S/seed3 S/seed4
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 vigil="${VIGIL_BUILD_DIR:-$root/build}/host/vigil"

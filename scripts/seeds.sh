@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The comparison over several suite seeds (docs/EVALUATION.md, "Over four seeds"): renders the
+# The comparison over several suite seeds (docs/EVALUATION.md, "Over seeds 1-4"): renders the
 # suites of seeds 1-4 (with the sequences on the shared SRTM tile when it is present), scores
 # the three methods standard and adaptive on each seed, and on the four pooled.
 # Usage: scripts/seeds.sh [OUT_DIR] [SEEDS...]      (about 25 minutes on 2 cores)

@@ -43,7 +43,9 @@ PY
 # Method 1: the frames that confirm its vote (a first pass showed vote_min = 5 far worse than 4
 # at any confirmation) and the upper bound of its wavelet energy ratio. Method 3: the frames
 # that confirm, the share of pixels of smoke colour and the bound of its texture ratio.
-# Method 2: the blue rise over its reference.
+# Method 2: the blue rise over its reference. The texture bounds stop below 2 (our choice): a
+# bound that lets a region's texture double no longer tests the clue (docs/EVALUATION.md).
+# Method 3's 100 below is the bound taken away, for comparison only.
 sweeps() { [[ " $methods " == *" $1 "* ]]; }
 if sweeps m1; then
   for n in 3 6 9; do
@@ -60,7 +62,7 @@ if sweeps m3; then
   done
 fi
 if sweeps m2; then
-  for b in 4 6 8; do run m2 "blue_rise=$b"; done
+  for b in 3 4 6 8; do run m2 "blue_rise=$b"; done
 fi
 # Method 3's slow motion, at the settings above: the weight of the running mean of its input
 # (0 = the frames themselves) and the floor of the Collins threshold (grey levels).

@@ -30,7 +30,7 @@ struct Method2Params {
   // variant keeps them. The lowered far thresholds (§5, -10 %) add candidates, not components:
   // counted at the scaled thresholds, or among scaled-persistent bins whose reference those
   // thresholds had held back, a far horizon band's extra bins pushed the count over the limit
-  // and hid near plumes (docs/EVALUATION.md).
+  // and hid near plumes (docs/EVALUATION_HISTORY.md).
   double components_max = 3;
   double active_fraction_max = 0.2;  // more than 20 % of the image active: illumination
   double min_bins = 2;

@@ -56,7 +56,7 @@ struct Method3Params {
   // ... nor move away: the box then and the box now overlap by at least half of the smaller one
   // (a plume grows in place; shadows and clouds translate). Relative to the smaller box, not to
   // the earlier one: a faint plume's segmentation is often a fragment of what it was, still in
-  // place (our choice; +0.009 to +0.019 cd, no added false alarm, docs/EVALUATION.md).
+  // place (our choice; +0.009 to +0.019 cd, no added false alarm, docs/EVALUATION_HISTORY.md).
   double stay_fraction_min = 0.5;
   // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
   // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
@@ -67,16 +67,16 @@ struct Method3Params {
   // its first seconds, while a lasting change's edge, which the 8 s are there for, does not keep
   // growing, and a drifting shadow leaves its first outline (our choice; 0 = off). Pooled over
   // seeds 1-4 the first alarms come ~5 frames earlier, cd +0.016 standard and +0.018 adaptive, with
-  // no added false-alarm frame (docs/EVALUATION.md).
+  // no added false-alarm frame (docs/EVALUATION_HISTORY.md).
   double young_span_s = 3, young_box_slack_px = 1;
   // A region whose box and pixel count have not changed over this many observations is a stuck
   // background patch (the edge of a lasting change, left by a passing shadow), not smoke, which
   // never holds still to the pixel (our choice; found on the false alarms of seed 2, clear17,
-  // docs/EVALUATION.md).
+  // docs/EVALUATION_HISTORY.md).
   double frozen_steps = 3;
   // ... nor one whose newest outline repeats one of the last dynamics_steps with another between
   // (Track::returned): a patch flipping between two shapes reads as growth every other step
-  // (our choice; found on the false alarms of seed 2, clear19, docs/EVALUATION.md).
+  // (our choice; found on the false alarms of seed 2, clear19, docs/EVALUATION_HISTORY.md).
   double reject_returns = 1;
   // Regions flatter than this are edges shifted by mast shake or glitter lines, not a plume that
   // rises (our choice).
@@ -89,7 +89,7 @@ struct Method3Params {
   // 0, since 3 let glitter along a shore through (seed 2, clear19); the lift, frozen and flip
   // rules added since reject that glitter, and 3 now finds seed 1's and seed 2's shore plumes
   // (pooled over seeds 1-4: cd +0.016, 2 sequences, not one false-alarm frame more;
-  // docs/EVALUATION.md).
+  // docs/EVALUATION_HISTORY.md).
   double water_foot_gap_px = 3;
   // Land and water regions must be brighter than the background behind them by this much on
   // average (grey levels): smoke scatters daylight and lightens the darker terrain it stands in
@@ -291,7 +291,7 @@ class Method3 final : public MethodBase {
     // it grows and rises then spreads, its growth slows and the background learns its body, so
     // its segmented region stops growing in 3 of 4 steps and the alarm would be released while
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
-    // (docs/EVALUATION.md).
+    // (docs/EVALUATION_HISTORY.md).
     v.keep = colour && texture && context_ok && c.bbox.height >= p_.min_height_px;
     v.pass = *v.keep && dynamic;
     return v;

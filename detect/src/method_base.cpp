@@ -145,7 +145,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // measure the segmented foreground, which shrinks as the background learns a lasting
     // plume's body (its base and edges stay), while the smoke itself does not shrink below
     // 30 m^2 or stop being over burnable ground. Pooled over four suite seeds, when added:
-    // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION.md).
+    // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION_HISTORY.md).
     bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
     if (on.growth && track.alarmed && measured &&
         track.still_run().span_s >= longest_still_s(r.distance_median_m, maps_.focal_length_px,

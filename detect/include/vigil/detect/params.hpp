@@ -55,7 +55,7 @@ struct AdaptationParams {
   // move the edge across it: its changes are not the faint distant motion that the lower
   // threshold is for. 2 px: the pre-filter's reach plus one pixel of sway; 1.5: a ridge's crest
   // against the land behind it, not the few-% steps of the ray-cast over a slope. Pooled over
-  // seeds 1-4 (docs/EVALUATION.md): Method 3 adaptive cd 0.535 -> 0.546, fa 0.021 -> 0.016.
+  // seeds 1-4 (docs/EVALUATION_HISTORY.md): Method 3 adaptive cd 0.535 -> 0.546, fa 0.021 -> 0.016.
   double edge_radius_px = 2.0;
   double edge_distance_ratio = 1.5;
   // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
@@ -68,7 +68,7 @@ struct AdaptationParams {
   // (candidates_of drops single pixels as specks), so in effect no pixel floor, as in §5 (our
   // choice: Method 3 pooled over seeds 1-4, cd 0.564 at 4, 0.577 at 3, 0.585 at 2, fa 0.006 at
   // each, with the flip rule of Method 3's dynamics, Track::returned; before that rule, fa was
-  // 0.012 at 4 and 0.013 at 3, docs/EVALUATION.md).
+  // 0.012 at 4 and 0.013 at 3, docs/EVALUATION_HISTORY.md).
   double candidate_floor_px = 2.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
