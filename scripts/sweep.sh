@@ -21,9 +21,13 @@ mkdir -p "$out"
 table="$out/sweep.csv"
 echo "method,setting,cd,fa,mcc" >"$table"
 
+# A row labelled "mN (comparison)" is scored but not a candidate: the best-per-method below
+# groups rows by that label (COMPARE=1 run ...).
 run() {  # method, then NAME=VALUE settings
   local method="$1"
   shift
+  local label="$method"
+  [ "${COMPARE:-0}" = 1 ] && label="$method (comparison)"
   local name="$method"
   local sets=()
   for s in "$@"; do
@@ -32,7 +36,7 @@ run() {  # method, then NAME=VALUE settings
   done
   "$vigil" eval "${datasets[@]}" --method "$method" --variant standard "${sets[@]}" \
     --out "$out/$name" >/dev/null
-  python3 - "$out/$name/summary.json" "$method" "$*" >>"$table" <<'PY'
+  python3 - "$out/$name/summary.json" "$label" "$*" >>"$table" <<'PY'
 import json, sys
 g = json.load(open(sys.argv[1]))["runs"][0]["global"]
 print(f'{sys.argv[2]},{sys.argv[3]},{g["cd"]:.3f},{g["fa"]:.3f},{g["mcc"]:.3f}')
@@ -44,13 +48,14 @@ PY
 # at any confirmation) and the upper bound of its wavelet energy ratio. Method 3: the frames
 # that confirm, the share of pixels of smoke colour and the bound of its texture ratio.
 # Method 2: the blue rise over its reference. The texture bounds stop below 2 (our choice): a
-# bound that lets a region's texture double no longer tests the clue (docs/EVALUATION.md).
-# Method 3's 100 below is the bound taken away, for comparison only.
+# bound that lets a region's texture double no longer tests the clue (docs/EVALUATION.md);
+# bounds above it are scored for comparison only.
 sweeps() { [[ " $methods " == *" $1 "* ]]; }
 if sweeps m1; then
   for n in 3 6 9; do
     for e in 0.9 1.1 1.4 1.8; do run m1 "confirm_frames=$n" "energy_ratio_high=$e"; done
   done
+  COMPARE=1 run m1 confirm_frames=6 energy_ratio_high=2.5
 fi
 if sweeps m3; then
   for n in 2 5 8; do
@@ -71,12 +76,14 @@ if sweeps m3; then
     for t in 2 2.5 3; do run m3 "input_alpha=$a" "t_min=$t"; done
   done
   # One step beyond each edge the grids above chose, at their choice (twelfth pass, pooled over
-  # seeds 1-4: the confirmation, colour share, energy bound and floor all lay on an edge), and
-  # the energy bound taken away (100: no region's texture rises that much).
+  # seeds 1-4: the confirmation, colour share, energy bound and floor all lay on an edge); and,
+  # for comparison, texture bounds above 2, up to the bound taken away (100: no region's texture
+  # rises that much).
   for s in confirm_frames=1 confirm_frames=3 colour_fraction_min=0.02 energy_ratio_max=1.8 \
-    energy_ratio_max=2.5 energy_ratio_max=4 energy_ratio_max=100 t_min=1.5; do
+    t_min=1.5; do
     run m3 "$s"
   done
+  for e in 2.5 4 100; do COMPARE=1 run m3 "energy_ratio_max=$e"; done
 fi
 
 column -s, -t "$table"
