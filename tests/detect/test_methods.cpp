@@ -66,11 +66,7 @@ std::unique_ptr<Detector> make(Method m, Variant v, const SceneMaps& maps = {},
 // A standard detector of `method` with base parameters overridden by name.
 std::unique_ptr<Detector> standard_with(Method method,
                                         const std::map<std::string, double>& overrides) {
-  DetectorConfig c;
-  c.method = method;
-  c.variant = Variant::standard;
-  c.overrides = overrides;
-  return make_detector(c, {});
+  return make(method, Variant::standard, {}, {}, overrides);
 }
 
 // Terrain seen through haze: the test texture blended towards a haze colour.
