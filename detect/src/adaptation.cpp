@@ -247,13 +247,15 @@ std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const Sce
 bool measure_region(const SceneMaps& maps, Region& region) {
   if (maps.empty()) return false;
   double min_cov = INFINITY, sum_cov = 0, sum_fri = 0;
-  int fri_n = 0, lowest_v = -1, lowest_u = -1;
+  int fri_n = 0, lowest_v = -1, lowest_u = -1, water_n = 0;
   std::vector<float> distances;
   for (int y = 0; y < region.mask.rows; ++y)
     for (int x = 0; x < region.mask.cols; ++x) {
       if (!region.mask(y, x)) continue;
       const int u = region.bbox.x + x, v = region.bbox.y + y;
-      if (!has_ground(maps.pixel_class(v, u))) continue;
+      const std::uint8_t c = maps.pixel_class(v, u);
+      if (!has_ground(c)) continue;
+      water_n += c == pixel_class::water;
       // The smallest coverage in the same pass (min_ground_coverage_m2 walks a mask alone).
       const double a = maps.coverage_m2(v, u);
       min_cov = std::min(min_cov, a);
@@ -273,6 +275,8 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   // part of a plume has no coverage of its own; it is counted at the ground's smallest).
   region.area_min_m2 = min_cov * region.pixel_count;
   region.area_sum_m2 = sum_cov;
+  region.ground_pixel_count = int(distances.size());
+  region.water_pixel_count = water_n;
   const auto mid = distances.begin() + std::ptrdiff_t(distances.size() / 2);
   std::nth_element(distances.begin(), mid, distances.end());
   region.distance_median_m = *mid;

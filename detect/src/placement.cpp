@@ -27,18 +27,10 @@ cv::Point onto_land(const SceneMaps& maps, cv::Point p) {
   return p;
 }
 
-// Whether more of the region's pixels show water than land: glitter, which sparkles on the
-// water next to a shore plume, not a lower piece of it.
-bool mostly_water(const SceneMaps& maps, const Region& region) {
-  int water = 0, land = 0;
-  for (int y = 0; y < region.mask.rows; ++y)
-    for (int x = 0; x < region.mask.cols; ++x) {
-      if (!region.mask(y, x)) continue;
-      const std::uint8_t c = maps.pixel_class(region.bbox.y + y, region.bbox.x + x);
-      water += c == pixel_class::water;
-      land += c == pixel_class::terrain;
-    }
-  return water > land;
+// Whether more of the region's pixels show water than land (measure_region counts them):
+// glitter, which sparkles on the water next to a shore plume, not a lower piece of it.
+bool mostly_water(const Region& region) {
+  return region.water_pixel_count > region.ground_pixel_count - region.water_pixel_count;
 }
 
 }  // namespace
@@ -60,7 +52,7 @@ void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
   std::vector<bool> on_water(regions.size());
   for (std::size_t i = 0; i < regions.size(); ++i) {
     own[i] = regions[i].ground_px;
-    on_water[i] = own[i] && mostly_water(maps, regions[i]);
+    on_water[i] = own[i] && mostly_water(regions[i]);
   }
   const auto distance_at = [&](cv::Point p) { return maps.distance_m(p.y, p.x); };
   // The region whose ground point is the next lower and nearer piece of region at's plume.

@@ -38,6 +38,9 @@ struct Region {
   double area_min_m2 = 0;  // the paper's min coverage x pixel count (§5)
   double area_sum_m2 = 0;  // sum of the pixels' coverages
   double distance_min_m = 0, distance_median_m = 0;
+  // Its pixels that show ground (terrain or water; the rest are sky or beyond the DEM), and of
+  // those the ones on water.
+  int ground_pixel_count = 0, water_pixel_count = 0;
   // Where the smoke rises: the region's lowest ground pixel, corrected for plumes seen in pieces,
   // bases faded into the background and fires on a shore (place_ground_points, placement.hpp).
   // Image position, its distance from the camera and its latitude / longitude; empty for an
