@@ -34,21 +34,25 @@ void check_size(const cv::Mat& m, cv::Size frame_size, const char* name) {
 // plume seldom reaches the ground it rises from (our choice; Method 3's silhouette gap is 3).
 constexpr int kFootGapPx = 2;
 
-// The highest FRI on the ground at the region's foot: each column's lowest region pixel and the
-// kFootGapPx pixels below it. Our choice: a plume stands in front of the terrain its upper pixels
-// show (a shore fire's smoke drifts over the lake behind it, a ridge fire's over the next
-// valley), so the risk of the ground that burns is read where the smoke rises.
-double foot_fri(const SceneMaps& maps, const Region& region) {
-  if (maps.fri.empty()) return 0.0;
-  double highest = 0;
+// The ground at the region's foot: each column's lowest region pixel and the kFootGapPx pixels
+// below it. Our choice: a plume stands in front of the terrain its upper pixels show (a shore
+// fire's smoke drifts over the lake behind it, a ridge fire's over the next valley), so what
+// the ground that burns is like is read where the smoke rises. Fills the region's foot_fri (the
+// highest risk there) and foot_coverage_m2 (the smallest coverage).
+void measure_foot(const SceneMaps& maps, Region& region) {
+  double highest_fri = 0, smallest_coverage_m2 = INFINITY;
   any_column_foot(region.mask, [&](int x, int y) {
     const int u = region.bbox.x + x;
     const int foot_v = region.bbox.y + y;
-    for (int v = foot_v; v <= std::min(foot_v + kFootGapPx, maps.fri.rows - 1); ++v)
-      if (has_ground(maps.pixel_class(v, u))) highest = std::max(highest, double(maps.fri(v, u)));
+    for (int v = foot_v; v <= std::min(foot_v + kFootGapPx, maps.pixel_class.rows - 1); ++v) {
+      if (!has_ground(maps.pixel_class(v, u))) continue;
+      if (!maps.fri.empty()) highest_fri = std::max(highest_fri, double(maps.fri(v, u)));
+      smallest_coverage_m2 = std::min(smallest_coverage_m2, double(maps.coverage_m2(v, u)));
+    }
     return false;  // every column
   });
-  return highest;
+  region.foot_fri = highest_fri;
+  region.foot_coverage_m2 = smallest_coverage_m2;
 }
 
 // log(D) per pixel, sky (no ground point) at d_max_m: what A.5.1's g and the edges are read from.
@@ -282,7 +286,7 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   region.distance_median_m = *mid;
   region.distance_min_m = *std::min_element(distances.begin(), distances.end());
   region.mean_fri = fri_n ? sum_fri / fri_n : 0.0;
-  region.foot_fri = foot_fri(maps, region);
+  measure_foot(maps, region);
   set_ground_point(maps, {lowest_u, lowest_v}, region);
   return true;
 }

@@ -120,11 +120,17 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       r.stages_passed |= ok ? stage::min_area : 0;
       rules &= ok;
     }
+    // The growth rule reads areas at the smallest coverage of the region's pixels and of the
+    // ground at its foot (Region::foot_coverage_m2), the nearest the smoke may stand. Pooled
+    // over seeds 1-4, when added: Method 3 adaptive cd +0.018, no added false alarm, Methods 1
+    // and 2 unchanged (docs/EVALUATION.md).
+    const double growth_coverage_m2 = std::min(min_coverage_m2, r.foot_coverage_m2);
     if (on.growth) {
       const Observation* before = track.before(t_s, params.growth_window_s);
-      const AreaPair areas = before ? comparable_areas(r.pixel_count, min_coverage_m2,
-                                                       before->pixel_count, before->min_coverage_m2)
-                                    : AreaPair{};
+      const AreaPair areas = before
+                                 ? comparable_areas(r.pixel_count, growth_coverage_m2,
+                                                    before->pixel_count, before->growth_coverage_m2)
+                                 : AreaPair{};
       const bool ok =
           measured && (!before || passes_growth(areas.now_m2, areas.before_m2, t_s - before->t_s));
       r.stages_passed |= ok ? stage::growth : 0;
@@ -139,7 +145,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     for (int y = 0; y < r.mask.rows; ++y)
       centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
     track.record(
-        {t_s, r.pixel_count, min_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
+        {t_s, r.pixel_count, growth_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
     // is raised; once raised, the method's per-frame clues keep it. Our choice: the rules
     // measure the segmented foreground, which shrinks as the background learns a lasting

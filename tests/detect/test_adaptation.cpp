@@ -367,6 +367,30 @@ TEST_CASE("the growth rule compares areas at one coverage", "[detect]") {
   CHECK(comparable_areas(48, INFINITY, 48, INFINITY).now_m2 == 0);
 }
 
+TEST_CASE("a plume rising from a crest is measured at the crest's coverage", "[detect]") {
+  // A crest 1.2 km away (0.7 m^2 per pixel, rows 30 and below) in front of land 10 km away
+  // (50 m^2 per pixel): the plume's region ends one row above the crest.
+  const cv::Size size(64, 64);
+  auto maps = flat_maps(size, 50.0);
+  maps.coverage_m2(cv::Rect(0, 30, 64, 34)).setTo(0.7f);
+  Region plume = rect_region(4, 20, 9);  // rows 9..28
+  REQUIRE(measure_region(maps, plume));
+  CHECK(plume.area_min_m2 == Approx(80 * 50.0));  // the paper's area: the land behind
+  CHECK(plume.foot_coverage_m2 == Approx(0.7));   // 2 rows below the foot: the crest
+  // Grown by 20 px in one second: 1000 m^2/s at the land's coverage, 14 m^2/s at the crest's.
+  CHECK_FALSE(passes_growth(100 * 50.0, 80 * 50.0, 1.0));
+  const AreaPair areas = comparable_areas(100, plume.foot_coverage_m2, 80, plume.foot_coverage_m2);
+  CHECK(passes_growth(areas.now_m2, areas.before_m2, 1.0));
+  // Three rows above the crest the foot sees the far land only; all sky, no ground at all.
+  Region higher = rect_region(4, 20, 8);  // rows 8..27
+  REQUIRE(measure_region(maps, higher));
+  CHECK(higher.foot_coverage_m2 == Approx(50));
+  maps.pixel_class.setTo(pixel_class::sky);
+  Region in_sky = rect_region(4, 20, 9);
+  CHECK_FALSE(measure_region(maps, in_sky));
+  CHECK(std::isinf(in_sky.foot_coverage_m2));
+}
+
 TEST_CASE("the FRI rule reads the risk where the smoke rises", "[detect]") {
   // A shore fire: land with risk 0.6 in rows 30 and below, the lake (risk 0) behind, above.
   const cv::Size size(64, 64);

@@ -421,6 +421,35 @@ TEST_CASE("adaptive variants: 30 m^2 and FRI decide what the standard would alar
   }
 }
 
+TEST_CASE("adaptive variants: a plume rising from a crest is not a burst of the land behind",
+          "[detect][adaptive]") {
+  // The plume's base is on row 160. Seen against land far behind (500 m^2 per pixel) its growth
+  // of ~50 pixels a second reads as ~25000 m^2/s, beyond mu + 6 sigma. A crest from row 162 on
+  // (0.5 m^2 per pixel), which the plume's region does not reach, makes it tens: the crest is
+  // the nearest the smoke may stand. The rule verifies an alarm before it is raised, so each
+  // method confirms over 12 s here, longer than the rule's 5-s window.
+  AdaptationSwitches growth_only = AdaptationSwitches::none();
+  growth_only.growth = true;
+  const std::map<Method, std::map<std::string, double>> slow_confirmation = {
+      {Method::m1, {{"confirm_frames", 12}}},
+      {Method::m2, {{"persistence_s", 12}}},
+      {Method::m3, {{"confirm_frames", 12}}}};
+  for (const auto& [m, overrides] : slow_confirmation) {
+    INFO(to_string(m));
+    auto behind_only = flat_maps(kSize, 500.0);
+    auto with_crest = behind_only;
+    with_crest.coverage_m2 = behind_only.coverage_m2.clone();
+    with_crest.coverage_m2.rowRange(kBaseRow + 2, kSize.height).setTo(0.5f);
+    const double opacity = m == Method::m3 ? 0.65 : 0.5;
+    auto crest = make(m, Variant::adaptive, with_crest, growth_only, overrides);
+    auto land = make(m, Variant::adaptive, behind_only, growth_only, overrides);
+    const Outcome at_crest = run(*crest, 60, opacity);
+    const Outcome at_land = run(*land, 60, opacity);
+    CHECK(at_crest.alarm_on_plume);
+    CHECK(at_land.alarm_frames == 0);
+  }
+}
+
 TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",
           "[detect][adaptive]") {
   // Coverage 2 m^2 per pixel below row 125 and 0.001 above: the plume alarms while its top is

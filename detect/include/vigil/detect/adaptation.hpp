@@ -41,9 +41,9 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
 // pass of a row prefix sum, so the cost does not depend on the lengths.
 void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv::Mat1b& out);
 
-// Fills the map-derived fields of a region (areas, distances, ground point, mean and foot FRI)
-// from the pixels of its mask; fields stay 0 / empty without maps. Returns false when the region
-// has no pixel with a ground point (all sky): its area and risk are unknown.
+// Fills the map-derived fields of a region (areas, distances, ground point, mean and foot FRI,
+// foot coverage) from the pixels of its mask; fields stay 0 / empty without maps. Returns false
+// when the region has no pixel with a ground point (all sky): its area and risk are unknown.
 bool measure_region(const SceneMaps& maps, Region& region);
 
 // The smallest coverage among the ground pixels of a mask at bbox, m^2; infinite when none of
@@ -60,10 +60,11 @@ std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const Sce
                                           int merge_gap_px, ComponentScratch& scratch);
 
 // The areas the growth rule compares: both observations' pixel counts times the smaller of their
-// smallest pixel coverages. Our choice, the paper's conservative min-coverage formula applied to
-// the pair: smoke stays at its source's distance, but a frame whose segmentation misses the
-// plume's base sees only the farther terrain behind the plume, whose coverage (up to 20x larger
-// at 1 km against land 6 km away) would read as a burst of growth.
+// coverages (each the smallest of the region's pixels and Region::foot_coverage_m2). Our choice,
+// the paper's conservative min-coverage formula applied to the pair: smoke stays at its source's
+// distance, but a frame whose segmentation misses the plume's base sees only the farther terrain
+// behind the plume, whose coverage (up to 20x larger at 1 km against land 6 km away) would read as
+// a burst of growth.
 struct AreaPair {
   double now_m2 = 0, before_m2 = 0;
 };

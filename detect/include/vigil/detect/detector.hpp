@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -53,6 +54,10 @@ struct Region {
   // below), where the smoke rises: the pixels above show the terrain behind the plume, not the
   // ground that burns. The FRI rule judges this (adaptation.hpp).
   double foot_fri = 0;
+  // The smallest coverage of the ground at the same foot pixels, m^2 (infinite when none shows
+  // ground): the nearest the smoke may stand. A plume rising from a crest shows none of it, its
+  // foot one pixel above on the land behind; the growth rule reads its area here.
+  double foot_coverage_m2 = INFINITY;
   double score = 0;
   std::uint32_t stages_passed = 0;  // bit per stage of the method
   bool alarm = false;

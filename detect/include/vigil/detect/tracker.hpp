@@ -15,7 +15,8 @@ namespace vigil::detect {
 struct Observation {
   double t_s = 0;
   int pixel_count = 0;
-  double min_coverage_m2 = INFINITY;  // the region's smallest pixel coverage; inf without maps
+  // The coverage the growth rule reads the region's area at (method_base.cpp); inf without maps.
+  double growth_coverage_m2 = INFINITY;
   double centroid_y = 0;
   cv::Rect bbox;
   int top_y() const { return bbox.y; }
