@@ -291,6 +291,16 @@ bool measure_region(const SceneMaps& maps, Region& region) {
   return true;
 }
 
+double growth_coverage(const SceneMaps& maps, const Region& region,
+                       std::optional<cv::Point> source_px) {
+  double coverage_m2 = region.foot_coverage_m2;
+  if (region.pixel_count > 0 && region.ground_pixel_count > 0)
+    coverage_m2 = std::min(coverage_m2, region.area_min_m2 / region.pixel_count);
+  if (source_px && has_ground(maps.pixel_class(source_px->y, source_px->x)))
+    coverage_m2 = std::min(coverage_m2, double(maps.coverage_m2(source_px->y, source_px->x)));
+  return coverage_m2;
+}
+
 AreaPair comparable_areas(int pixels_now, double min_coverage_now_m2, int pixels_before,
                           double min_coverage_before_m2) {
   const double coverage_m2 = std::min(min_coverage_now_m2, min_coverage_before_m2);

@@ -113,18 +113,15 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.score = verdict.score;
     bool rules = true;
     // §5 rules. A region with no ground pixel (all sky) has no area and no risk: it fails them.
-    const double min_coverage_m2 =
-        measured && r.pixel_count > 0 ? r.area_min_m2 / r.pixel_count : INFINITY;
     if (on.min_area) {
       const bool ok = measured && passes_min_area(r);
       r.stages_passed |= ok ? stage::min_area : 0;
       rules &= ok;
     }
-    // The growth rule reads areas at the smallest coverage of the region's pixels and of the
-    // ground at its foot (Region::foot_coverage_m2), the nearest the smoke may stand. Pooled
-    // over seeds 1-4, when added: Method 3 adaptive cd +0.018, no added false alarm, Methods 1
-    // and 2 unchanged (docs/EVALUATION.md).
-    const double growth_coverage_m2 = std::min(min_coverage_m2, r.foot_coverage_m2);
+    // Pooled over seeds 1-4, when the foot and the source were added: Method 3 adaptive cd
+    // +0.018, Method 1 +0.003, no added false alarm (docs/EVALUATION.md).
+    const double growth_coverage_m2 =
+        measured ? growth_coverage(maps_, r, track.lowest_ground_px) : INFINITY;
     if (on.growth) {
       const Observation* before = track.before(t_s, params.growth_window_s);
       const AreaPair areas = before

@@ -381,14 +381,22 @@ TEST_CASE("a plume rising from a crest is measured at the crest's coverage", "[d
   CHECK_FALSE(passes_growth(100 * 50.0, 80 * 50.0, 1.0));
   const AreaPair areas = comparable_areas(100, plume.foot_coverage_m2, 80, plume.foot_coverage_m2);
   CHECK(passes_growth(areas.now_m2, areas.before_m2, 1.0));
-  // Three rows above the crest the foot sees the far land only; all sky, no ground at all.
+  CHECK(growth_coverage(maps, plume, std::nullopt) == Approx(0.7));
+  // Three rows above the crest the foot sees the far land only, unless the track's source, the
+  // lowest ground point it has had, was on the crest.
   Region higher = rect_region(4, 20, 8);  // rows 8..27
   REQUIRE(measure_region(maps, higher));
   CHECK(higher.foot_coverage_m2 == Approx(50));
+  CHECK(growth_coverage(maps, higher, std::nullopt) == Approx(50));
+  CHECK(growth_coverage(maps, higher, cv::Point(12, 31)) == Approx(0.7));
+  // A source farther than the region's own pixels does not raise its coverage.
+  maps.coverage_m2(cv::Rect(0, 0, 64, 5)).setTo(90.0f);
+  CHECK(growth_coverage(maps, higher, cv::Point(12, 2)) == Approx(50));
   maps.pixel_class.setTo(pixel_class::sky);
   Region in_sky = rect_region(4, 20, 9);
   CHECK_FALSE(measure_region(maps, in_sky));
   CHECK(std::isinf(in_sky.foot_coverage_m2));
+  CHECK(std::isinf(growth_coverage(maps, in_sky, std::nullopt)));
 }
 
 TEST_CASE("the FRI rule reads the risk where the smoke rises", "[detect]") {
