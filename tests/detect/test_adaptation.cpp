@@ -94,12 +94,12 @@ TEST_CASE("the motion threshold is not lowered next to a skyline or a crest in f
 
 TEST_CASE("how long smoke can hold still grows with its distance and the method's cell size",
           "[detect]") {
-  const AdaptationParams params;  // 2 cells at 0.5 m/s
-  // 4.6 km through a 1423-px lens: a pixel is 3.2 m, two of them take smoke 12.9 s.
-  CHECK(longest_still_s(4578, 1423, 1, params) == Approx(2 * 4578.0 / 1423 / 0.5));
-  CHECK(longest_still_s(4578, 1423, 1, params) == Approx(12.87).epsilon(0.001));
-  CHECK(longest_still_s(12000, 1423, 1, params) == Approx(33.7).epsilon(0.001));
-  CHECK(longest_still_s(4578, 1423, 4, params) == Approx(4 * 12.867).epsilon(0.001));  // bins
+  const AdaptationParams params;  // 8 cells at 0.5 m/s
+  // 4.6 km through a 1423-px lens: a pixel is 3.2 m, eight of them take smoke 51.5 s.
+  CHECK(longest_still_s(4578, 1423, 1, params) == Approx(8 * 4578.0 / 1423 / 0.5));
+  CHECK(longest_still_s(4578, 1423, 1, params) == Approx(51.47).epsilon(0.001));
+  CHECK(longest_still_s(12000, 1423, 1, params) == Approx(134.9).epsilon(0.001));
+  CHECK(longest_still_s(4578, 1423, 4, params) == Approx(4 * 51.47).epsilon(0.001));  // bins
   // Without a focal length (or a distance) the rule cannot say, and never releases.
   CHECK(std::isinf(longest_still_s(4578, 0, 1, params)));
   CHECK(std::isinf(longest_still_s(0, 1423, 1, params)));

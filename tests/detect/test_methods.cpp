@@ -310,8 +310,9 @@ TEST_CASE("Method 3: a patch that flips between two outlines is no alarm", "[det
 TEST_CASE("adaptive variants: a region that holds still longer than smoke can loses its alarm",
           "[detect][adaptive]") {
   // The patch above, 1 km away through a 1000-px lens (1 m per pixel): smoke at 0.5 m/s moves
-  // its outline by 2 px within 4 s. With the frozen-region rule off, the dynamics raise the
-  // alarm once the patch has grown; then it holds still to the pixel from frame 16 on.
+  // its outline by 8 px within 16 s. With the frozen-region rule off, the dynamics raise the
+  // alarm once the patch has grown; then it holds still to the pixel from frame 16 on, and is
+  // released from frame 32 on.
   const auto late_alarms = [](double focal_length_px) {
     auto maps = flat_maps(kSize, 2.0, 0.6, 1000, 1000);
     maps.focal_length_px = focal_length_px;
@@ -322,18 +323,18 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
     auto d = make_detector(c, maps);
     const cv::Mat bg = vigil::test::textured_background(kSize);
     int first_alarm = -1, late = 0;
-    for (int k = 0; k < 50; ++k) {
+    for (int k = 0; k < 60; ++k) {
       const cv::Mat frame = still_patch_frame(bg, k);
       for (const auto& r : d->process(frame, k).regions) {
         if (r.alarm && first_alarm < 0) first_alarm = k;
-        late += r.alarm && k >= 30;
+        late += r.alarm && k >= 34;
       }
     }
     CHECK(first_alarm >= 10);
     return late;
   };
   CHECK(late_alarms(1000) == 0);
-  CHECK(late_alarms(0) >= 15);  // without a focal length the rule cannot judge: the alarm stays
+  CHECK(late_alarms(0) >= 20);  // without a focal length the rule cannot judge: the alarm stays
 }
 
 TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect][m3]") {

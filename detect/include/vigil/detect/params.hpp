@@ -79,9 +79,14 @@ struct AdaptationParams {
   // the region's median distance and f the focal length. A raised alarm whose region has kept
   // its box and pixel count that long is released: it is a patch of lasting change, not smoke
   // (the paper's interval mu +- 6 sigma admits no growth at all). 0.5 m/s: a plume's slowest
-  // rise in the suite (docs/SIMULATOR.md), below the 1-3 m/s of a light breeze; a 4.6-km patch is
-  // released after 13 s, a 12-km plume after 34 s. Without a focal length in the maps, no release.
-  double still_outline_cells = 2.0;
+  // rise in the suite (docs/SIMULATOR.md), below the 1-3 m/s of a light breeze. 8 cells: a
+  // lasting plume's segmented region holds still while its faint body is learnt into the
+  // background, so the outline is not the plume's. At 2 cells (the sixth pass) the release no
+  // longer removes one false-alarm frame on seeds 1-8 and costs cd (Method 3 seeds 1-4 0.010,
+  // Method 1 seeds 5-8 0.021); at 4 it still costs Method 1 seeds 5-8 0.010; at 8 nothing
+  // (docs/EVALUATION.md). A 4.6-km patch is released after 52 s, a 12-km one after 135 s.
+  // Without a focal length in the maps, no release.
+  double still_outline_cells = 8.0;
   double smoke_speed_min_m_s = 0.5;
   // A region is kept when its foot FRI is at least this; fri_class() fifths, so 0.2 is the start
   // of "low": only (nearly) risk-free ground such as water and bare rock is rejected (our choice:
