@@ -82,10 +82,10 @@ struct AdaptationParams {
   // rise in the suite (docs/SIMULATOR.md), below the 1-3 m/s of a light breeze. 8 cells: a
   // lasting plume's segmented region holds still while its faint body is learnt into the
   // background, so the outline is not the plume's. At 2 cells (the sixth pass) the release no
-  // longer removes one false-alarm frame on seeds 1-8 and costs cd (Method 3 seeds 1-4 0.010,
-  // Method 1 seeds 5-8 0.021); at 4 it still costs Method 1 seeds 5-8 0.010; at 8 nothing
-  // (docs/EVALUATION.md). A 4.6-km patch is released after 52 s, a 12-km one after 135 s.
-  // Without a focal length in the maps, no release.
+  // longer removes one false-alarm frame of the full adaptive variants on seeds 1-8 and costs cd
+  // (Method 3 seeds 1-4 0.010, Method 1 seeds 5-8 0.017); at 4 it still costs Method 1 seeds 5-8
+  // 0.010; at 8 nothing (docs/EVALUATION.md). A 4.6-km patch is released after 52 s, a 12-km one
+  // after 135 s. Without a focal length in the maps, no release.
   double still_outline_cells = 8.0;
   double smoke_speed_min_m_s = 0.5;
   // A region is kept when its foot FRI is at least this; fri_class() fifths, so 0.2 is the start
