@@ -59,21 +59,20 @@ std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const Sce
                                           const cv::Mat1b& edges, int min_pixels, int floor_px,
                                           int merge_gap_px, ComponentScratch& scratch);
 
-// The areas the growth rule compares: both observations' pixel counts times the smaller of their
-// coverages (each the smallest of the region's pixels and Region::foot_coverage_m2). Our choice,
-// the paper's conservative min-coverage formula applied to the pair: smoke stays at its source's
-// distance, but a frame whose segmentation misses the plume's base sees only the farther terrain
-// behind the plume, whose coverage (up to 20x larger at 1 km against land 6 km away) would read as
-// a burst of growth.
 // The coverage the growth rule reads a region's area at, m^2: the smallest of its own pixels',
 // of the ground at its foot (Region::foot_coverage_m2) and of its track's source, the lowest
-// ground point the track has had (Track::lowest_ground_px; empty = none). Our choice: smoke
-// stands at the distance it rises from, and no farther than the ground at its foot; a plume
-// rising from a crest, or whose base has faded into the background, shows only the land far
-// behind it, whose coverage (50 m^2 against 0.7 at 1.2 km, seed 4) reads as a burst.
+// ground point the track has had (Track::lowest_ground_px; empty = none). Our choice, the
+// paper's conservative min-coverage formula carried to where the smoke may stand: in front of
+// the land its pixels show, as near as the ground it rises from. A plume rising from a crest, or
+// one whose base has faded into the background, shows only the land far behind it, whose
+// coverage (50 m^2 against 0.7 at 1.2 km, seed 4) would read as a burst.
 double growth_coverage(const SceneMaps& maps, const Region& region,
                        std::optional<cv::Point> source_px);
 
+// The areas the growth rule compares: both observations' pixel counts times the smaller of their
+// coverages (growth_coverage): smoke stays at its source's distance, but a frame whose
+// segmentation misses the plume's base sees only the farther terrain behind the plume, whose
+// coverage (up to 20x larger at 1 km against land 6 km away) would read as a burst of growth.
 struct AreaPair {
   double now_m2 = 0, before_m2 = 0;
 };

@@ -56,7 +56,7 @@ struct Region {
   double foot_fri = 0;
   // The smallest coverage of the ground at the same foot pixels, m^2 (infinite when none shows
   // ground): the nearest the smoke may stand. A plume rising from a crest shows none of it, its
-  // foot one pixel above on the land behind; the growth rule reads its area here.
+  // foot one pixel above on the land behind; the growth rule reads it (growth_coverage).
   double foot_coverage_m2 = INFINITY;
   double score = 0;
   std::uint32_t stages_passed = 0;  // bit per stage of the method

@@ -15,7 +15,7 @@ namespace vigil::detect {
 struct Observation {
   double t_s = 0;
   int pixel_count = 0;
-  // The coverage the growth rule reads the region's area at (method_base.cpp); inf without maps.
+  // The coverage the growth rule reads the region's area at (growth_coverage); inf without maps.
   double growth_coverage_m2 = INFINITY;
   double centroid_y = 0;
   cv::Rect bbox;
