@@ -301,9 +301,9 @@ double growth_coverage(const SceneMaps& maps, const Region& region,
   return coverage_m2;
 }
 
-AreaPair comparable_areas(int pixels_now, double min_coverage_now_m2, int pixels_before,
-                          double min_coverage_before_m2) {
-  const double coverage_m2 = std::min(min_coverage_now_m2, min_coverage_before_m2);
+AreaPair comparable_areas(int pixels_now, double coverage_now_m2, int pixels_before,
+                          double coverage_before_m2) {
+  const double coverage_m2 = std::min(coverage_now_m2, coverage_before_m2);
   if (!std::isfinite(coverage_m2)) return {};
   return {pixels_now * coverage_m2, pixels_before * coverage_m2};
 }

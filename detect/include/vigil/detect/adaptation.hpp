@@ -76,8 +76,8 @@ double growth_coverage(const SceneMaps& maps, const Region& region,
 struct AreaPair {
   double now_m2 = 0, before_m2 = 0;
 };
-AreaPair comparable_areas(int pixels_now, double min_coverage_now_m2, int pixels_before,
-                          double min_coverage_before_m2);
+AreaPair comparable_areas(int pixels_now, double coverage_now_m2, int pixels_before,
+                          double coverage_before_m2);
 
 // §5 rules. The growth rule needs the area a while ago (none: passes). The FRI rule judges the
 // region's foot_fri (our choice, see docs/DETECTORS.md): the paper's mean over the whole region
