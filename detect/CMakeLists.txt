@@ -6,6 +6,7 @@ add_library(vigil_detect
   src/adaptation.cpp
   src/placement.cpp
   src/image_ops.cpp
+  src/stabiliser.cpp
   src/background.cpp
   src/tracker.cpp
   src/method_base.cpp

@@ -58,6 +58,6 @@ target_compile_definitions(test_sim PRIVATE VIGIL_EXAMPLES_DIR="${PROJECT_SOURCE
 add_dependencies(test_sim vigil)
 
 vigil_test(test_detect detect/test_adaptation.cpp detect/test_methods.cpp detect/test_placement.cpp
-           detect/test_tracker.cpp)
+           detect/test_tracker.cpp detect/test_stabiliser.cpp)
 target_include_directories(test_detect PRIVATE detect)
 target_link_libraries(test_detect PRIVATE vigil_detect opencv_imgproc)

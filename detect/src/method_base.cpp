@@ -18,7 +18,8 @@ MethodBase::MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool
       adaptive_(config.variant == Variant::adaptive),
       blur_allowed_(blur_allowed),
       config_(config),
-      maps_(maps) {
+      maps_(maps),
+      stabiliser_(config.stabiliser) {
   if (!adaptive_) config_.adaptations = AdaptationSwitches::none();
   if (adaptive_ && maps.empty())
     throw std::invalid_argument(
@@ -71,10 +72,13 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
   ++frames_;
   last_t_s_ = t_s;
 
+  // Our choice, both variants: the frame is shifted back onto the preset's first view before
+  // anything else, so that mast shake does not move edges across the per-pixel models.
+  const cv::Mat& frame = stabiliser_.apply(bgr, t_s, stabilised_) ? stabilised_ : bgr;
   if (needs_chroma())
-    luma_and_chroma(bgr, luma_, chroma_, scratch_);
+    luma_and_chroma(frame, luma_, chroma_, scratch_);
   else if (needs_luma())
-    cv::cvtColor(bgr, luma_, cv::COLOR_BGR2GRAY);  // the same weights as Y of YCrCb
+    cv::cvtColor(frame, luma_, cv::COLOR_BGR2GRAY);  // the same weights as Y of YCrCb
   if (needs_luma()) {
     // Our choice, both variants: a 3x3 Gaussian first. Sensor and JPEG noise fall ~2.5x, so the
     // adaptive thresholds settle lower and faint distant smoke (wider than 3 px) passes them.
@@ -86,7 +90,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     variable_horizontal_box(luma_, parameter_maps_.blur_radius_px, blurred_);
     std::swap(luma_, blurred_);
   }
-  const FrameInput in{bgr, luma_, chroma_, t_s, dt_s, fps_};
+  const FrameInput in{frame, luma_, chroma_, t_s, dt_s, fps_};
   std::vector<Candidate> candidates = find_candidates(in);
   std::vector<cv::Rect> boxes;
   for (const auto& c : candidates)

@@ -86,6 +86,8 @@ class MethodBase : public Detector {
   ParameterMaps parameter_maps_;
   cv::Size frame_size_;
   Tracker tracker_;
+  Stabiliser stabiliser_;
+  cv::Mat stabilised_;
   cv::Mat1b luma_, chroma_, smoothed_, blurred_;
   ColourScratch scratch_;
   double last_t_s_ = 0, fps_ = 0;

@@ -193,6 +193,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
       spec.config.variant = detect::parse_variant(variant);
       spec.config.adaptations = adaptations;
       spec.config.overrides = overrides;
+      spec.config.stabiliser.enabled = args.stabilise;
       specs.push_back(spec);
     }
     if (args.ablation)
@@ -203,6 +204,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
         spec.config.adaptations = detect::AdaptationSwitches::none();
         *switch_of(spec.config.adaptations, name) = true;
         spec.config.overrides = overrides;
+        spec.config.stabiliser.enabled = args.stabilise;
         specs.push_back(spec);
       }
   }
@@ -210,7 +212,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
   for (const auto& spec : specs)
     if (!spec.floor)
       detect::make_detector(
-          {spec.config.method, detect::Variant::standard, {}, {}, spec.config.overrides}, {});
+          {spec.config.method, detect::Variant::standard, {}, {}, spec.config.overrides, {}}, {});
 
   const auto datasets = load_datasets(args.dataset_dirs);
   const MapsCache maps = load_maps(datasets, args.maps_db);

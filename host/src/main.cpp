@@ -135,6 +135,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   ev->add_flag("--ablation", eval_args.ablation,
                "also run the adaptive variant with each adaptation alone");
+  ev->add_flag("--stabilise,!--no-stabilise", eval_args.stabilise,
+               "mast-shake compensation before every detector, both variants (default on)");
 
   SimArgs sim_args;
   auto* sm =

@@ -10,6 +10,7 @@
 
 #include "vigil/detect/detector.hpp"
 #include "vigil/detect/params.hpp"
+#include "vigil/detect/stabiliser.hpp"
 
 namespace vigil::detect {
 
@@ -50,6 +51,8 @@ struct DetectorConfig {
   // Base parameters of the method by name (method_parameters() lists them); the same for both
   // variants, so the comparison differs only by the adaptations.
   std::map<std::string, double> overrides;
+  // Mast-shake compensation before the method, in both variants (stabiliser.hpp).
+  StabiliserParams stabiliser;
 };
 
 // Throws std::invalid_argument: an adaptive detector without maps (or, with the FRI adaptation

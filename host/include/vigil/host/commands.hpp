@@ -78,6 +78,7 @@ struct EvalArgs {
   // blur, min_area, growth, fri.
   std::string adaptations = "all";
   bool ablation = false;  // also run the adaptive variant with each adaptation alone
+  bool stabilise = true;  // mast-shake compensation before every detector (both variants)
 };
 int evaluate(const EvalArgs& args, std::ostream& out);
 

@@ -1,0 +1,175 @@
+// Mast-shake compensation: shifts measured against known sub-pixel shifts, what it leaves alone,
+// and what it changes for a detector on a shaking mast.
+#include <catch2/catch.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+#include "scenes.hpp"
+#include "vigil/detect/methods.hpp"
+#include "vigil/detect/stabiliser.hpp"
+
+using namespace vigil::detect;
+
+namespace {
+
+const cv::Size kSize(480, 360);
+
+// A mast's view: sky above a ridge line on row 150 (a high-contrast edge, as a skyline is), the
+// textured land below.
+cv::Mat ridge_view(cv::Size size = kSize) {
+  cv::Mat bgr = vigil::test::textured_background(size);
+  bgr(cv::Rect(0, 0, size.width, 150)).setTo(cv::Scalar(215, 200, 185));
+  return bgr;
+}
+
+// The whole view moved by (dx, dy) px with bilinear interpolation, as the simulator's mast shake
+// does (docs/SIMULATOR.md): content at x appears at x + (dx, dy).
+cv::Mat shifted(const cv::Mat& bgr, double dx, double dy) {
+  cv::Mat out;
+  cv::warpAffine(bgr, out, cv::Matx23d(1, 0, dx, 0, 1, dy), bgr.size(), cv::INTER_LINEAR,
+                 cv::BORDER_REPLICATE);
+  return out;
+}
+
+double blurred_difference(const cv::Mat& a, const cv::Mat& b, cv::Rect roi) {
+  cv::Mat blurred_a, blurred_b, diff;
+  cv::GaussianBlur(a, blurred_a, cv::Size(0, 0), 2.0);
+  cv::GaussianBlur(b, blurred_b, cv::Size(0, 0), 2.0);
+  cv::absdiff(blurred_a(roi), blurred_b(roi), diff);
+  return cv::mean(diff)[0];
+}
+
+}  // namespace
+
+TEST_CASE("the stabiliser measures sub-pixel shifts and moves the frame back", "[detect][stab]") {
+  const cv::Mat view = ridge_view();
+  Stabiliser stabiliser;
+  cv::Mat out;
+  CHECK_FALSE(stabiliser.apply(vigil::test::with_noise(view, 0), 0, out));  // the reference
+  const cv::Point2d shifts[] = {{0.37, -0.81}, {-1.6, 1.2}, {2.5, -0.3}, {-0.9, -1.9}};
+  int k = 1;
+  for (const cv::Point2d s : shifts) {
+    const cv::Mat frame = vigil::test::with_noise(shifted(view, s.x, s.y), k);
+    const auto measured = stabiliser.apply(frame, k++, out);
+    REQUIRE(measured);
+    CHECK(measured->x == Approx(s.x).margin(0.05));
+    CHECK(measured->y == Approx(s.y).margin(0.05));
+    // Back onto the reference: seen through a blur that hides noise and interpolation, the
+    // frame differs from the reference view by a fraction of what it did.
+    const cv::Rect inner(8, 8, kSize.width - 16, kSize.height - 16);
+    CHECK(blurred_difference(out, view, inner) < 0.25 * blurred_difference(frame, view, inner));
+  }
+}
+
+TEST_CASE("the stabiliser's measure ignores an exposure step", "[detect][stab]") {
+  const cv::Mat view = ridge_view();
+  Stabiliser stabiliser;
+  cv::Mat out, brighter;
+  stabiliser.apply(view, 0, out);
+  shifted(view, 0.6, -0.4).convertTo(brighter, -1, 1.12, 4);  // +12 % gain and an offset
+  const auto measured = stabiliser.apply(brighter, 1, out);
+  REQUIRE(measured);
+  CHECK(measured->x == Approx(0.6).margin(0.05));
+  CHECK(measured->y == Approx(-0.4).margin(0.05));
+}
+
+TEST_CASE("the stabiliser leaves still frames, flat views and large jumps alone",
+          "[detect][stab]") {
+  cv::Mat out;
+  SECTION("a still mast: the frames are handed on untouched") {
+    const cv::Mat view = ridge_view();
+    Stabiliser stabiliser;
+    for (int k = 0; k < 6; ++k) {
+      out.release();
+      CHECK_FALSE(stabiliser.apply(vigil::test::with_noise(view, k), k, out));
+      CHECK(out.empty());
+      CHECK(std::hypot(stabiliser.last_shift_px().x, stabiliser.last_shift_px().y) < 0.05);
+    }
+  }
+  SECTION("a view without texture (fog, a blank sky): nothing to measure on") {
+    const cv::Mat grey(kSize, CV_8UC3, cv::Scalar(128, 128, 128));
+    Stabiliser stabiliser;
+    stabiliser.apply(vigil::test::with_noise(grey, 0), 0, out);
+    CHECK_FALSE(stabiliser.apply(shifted(vigil::test::with_noise(grey, 1), 1.0, 0.5), 1, out));
+    CHECK(stabiliser.last_shift_px() == cv::Point2d());
+  }
+  SECTION("a jump beyond max_shift_px (a preset change, a knock) is not compensated") {
+    const cv::Mat view = ridge_view();
+    Stabiliser stabiliser;
+    stabiliser.apply(view, 0, out);
+    CHECK_FALSE(stabiliser.apply(shifted(view, 7.0, 0.0), 1, out));
+  }
+  SECTION("switched off, it does nothing") {
+    const cv::Mat view = ridge_view();
+    StabiliserParams off;
+    off.enabled = false;
+    Stabiliser stabiliser(off);
+    stabiliser.apply(view, 0, out);
+    CHECK_FALSE(stabiliser.apply(shifted(view, 1.0, 1.0), 1, out));
+  }
+}
+
+TEST_CASE("the stabiliser's reference follows the view and keeps the first frame's alignment",
+          "[detect][stab]") {
+  // A permanent 1.5-px offset after the first frame, over more than one reference period: every
+  // frame is still measured against the first frame's alignment.
+  const cv::Mat view = ridge_view();
+  StabiliserParams p;
+  p.reference_period_s = 3;
+  Stabiliser stabiliser(p);
+  cv::Mat out;
+  stabiliser.apply(view, 0, out);
+  for (int k = 1; k <= 10; ++k) {
+    const auto measured =
+        stabiliser.apply(vigil::test::with_noise(shifted(view, 1.5, 0), k), k, out);
+    REQUIRE(measured);
+    CHECK(measured->x == Approx(1.5).margin(0.05));
+  }
+}
+
+TEST_CASE("on a shaking mast the skyline raises no region, and a plume still alarms",
+          "[detect][stab]") {
+  // Every frame moved by up to +-1 px, as the simulator's mast shake does; a plume rises on the
+  // land from t = 10 s. Without the stabiliser the ridge line flickers across its pixels, and
+  // the per-pixel backgrounds see it as motion.
+  const cv::Mat view = ridge_view();
+  const cv::Point source(240, 260);
+  const cv::Rect around_plume(source.x - 40, source.y - 60, 80, 80);
+  cv::RNG rng(5);
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat scene = view;
+    const int radius = 8 + (k - 10) / 2;
+    if (k >= 10)
+      scene = vigil::test::with_plume(view, {source.x, source.y + 10 - radius}, radius, 0.65);
+    frames.push_back(
+        vigil::test::with_noise(shifted(scene, rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)), k));
+  }
+  for (const Method method : {Method::m1, Method::m3}) {
+    CAPTURE(to_string(method));
+    struct Seen {
+      int skyline_regions = 0;  // regions off the plume
+      bool plume_alarm = false;
+    };
+    const auto run = [&](bool stabilise) {
+      DetectorConfig c;
+      c.method = method;
+      c.variant = Variant::standard;
+      c.stabiliser.enabled = stabilise;
+      auto detector = make_detector(c, {});
+      Seen seen;
+      for (int k = 0; k < int(frames.size()); ++k)
+        for (const auto& r : detector->process(frames[std::size_t(k)], k).regions) {
+          seen.skyline_regions += (r.bbox & around_plume).area() == 0;
+          seen.plume_alarm |= r.alarm && r.bbox.contains(source);
+        }
+      return seen;
+    };
+    const Seen stabilised = run(true), shaking = run(false);
+    CHECK(stabilised.plume_alarm);
+    CHECK(stabilised.skyline_regions <= 2);
+    CHECK(shaking.skyline_regions > 20);  // what the stabiliser is for
+  }
+}
