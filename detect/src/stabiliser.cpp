@@ -13,15 +13,24 @@ namespace {
 // Gauss-Newton steps per pyramid level, and the step below which it has converged, px.
 constexpr int kIterations = 12;
 constexpr double kConvergedPx = 0.005;
+// The frames over which a shake is told from a drift (Stabiliser::shaking).
+constexpr int kShakeFrames = 8;
+// Measured frames in a row out of the agreeing group that retire a window.
+constexpr int kStrikesToRetire = 3;
 // The smallest mean structure of the window, grey^2 per px^2 (the smaller eigenvalue of the
 // gradients' second-moment matrix per pixel): below it the window is sensor noise (~0.1 after
 // the pre-smoothing at sigma 1.5 DN) or a flat sky, and a shift measured on it would be noise.
-constexpr double kMinStructure = 0.25;
+constexpr double kMinStructure = 0.1;
 
-// Sensor and JPEG noise smoothed away, and the basin of convergence widened: sigma 1 px.
-void smooth(const cv::Mat& grey, cv::Mat& out) {
+// Sensor and JPEG noise smoothed away and the basin of convergence widened (sigma 1 px), and
+// shading slower than a few pixels taken out (sigma 6 px): cloud shadows drifting over the land
+// and light ramps change that part of a view, while the terrain's fine texture, what a shake
+// moves, is in the rest.
+void filter(const cv::Mat& grey, cv::Mat& out, cv::Mat& scratch) {
   grey.convertTo(out, CV_32F);
+  cv::GaussianBlur(out, scratch, cv::Size(0, 0), 6.0);
   cv::GaussianBlur(out, out, cv::Size(5, 5), 1.0);
+  out -= scratch;
 }
 
 double smaller_eigenvalue(double xx, double xy, double yy) {
@@ -39,7 +48,8 @@ cv::Mat1f normalised(const cv::Mat1f& window) {
 }
 
 // The shift p (px) at which the window of `source` centred at its centre + p matches the level's
-// reference, from the starting guess p. source is the window with a margin on each side.
+// reference, from the starting guess p. source is the window with a margin on each side; window
+// is scratch space.
 std::optional<cv::Point2d> align(const cv::Mat& source, const cv::Mat1f& reference,
                                  const cv::Mat1f& grad_x, const cv::Mat1f& grad_y,
                                  const cv::Matx22d& inverse_hessian, cv::Point2d p,
@@ -52,22 +62,35 @@ std::optional<cv::Point2d> align(const cv::Mat& source, const cv::Mat1f& referen
     const cv::Vec2d step = inverse_hessian * b;
     p += cv::Point2d(step[0], step[1]);
     if (!(std::abs(p.x) <= max_shift_px && std::abs(p.y) <= max_shift_px)) return std::nullopt;
-    if (std::hypot(step[0], step[1]) < kConvergedPx) {
-      cv::getRectSubPix(source, reference.size(), cv::Point2f(centre + p), window, CV_32F);
-      return p;
-    }
+    if (std::hypot(step[0], step[1]) < kConvergedPx) return p;
   }
   return std::nullopt;  // not converged: no clear single shift (a large moving object)
 }
 
 }  // namespace
 
-void Stabiliser::set_reference(const cv::Mat1f& window_luma, double t_s) {
+bool Stabiliser::shaking() const {
+  // The spread of the frame-to-frame steps of the measured shift about their mean: a shake's
+  // steps are as large as the shake (~1.2 px for +-1 px), a drift's are all alike (~0.01 px).
+  if (recent_.size() < 3) return false;  // two steps
+  std::vector<cv::Point2d> steps;
+  cv::Point2d mean;
+  for (std::size_t k = 1; k < recent_.size(); ++k) {
+    steps.push_back(recent_[k] - recent_[k - 1]);
+    mean += steps.back() / double(recent_.size() - 1);
+  }
+  double sum_squares = 0;
+  for (const cv::Point2d& step : steps)
+    sum_squares += (step - mean).dot(step - mean);
+  return std::sqrt(sum_squares / double(steps.size())) >= params_.shake_min_px;
+}
+
+void Stabiliser::set_reference(Window& window) {
   cv::Mat1f half;
-  cv::pyrDown(window_luma, half);
-  const cv::Mat1f* sources[2] = {&window_luma, &half};
+  cv::pyrDown(window.luma, half);
+  const cv::Mat1f* sources[2] = {&window.luma, &half};
   for (int l = 0; l < 2; ++l) {
-    Level& level = levels_[l];
+    Level& level = window.levels[l];
     level.reference = normalised(*sources[l]);
     cv::Sobel(level.reference, level.grad_x, CV_32F, 1, 0, 3, 1.0 / 8);
     cv::Sobel(level.reference, level.grad_y, CV_32F, 0, 1, 3, 1.0 / 8);
@@ -75,23 +98,20 @@ void Stabiliser::set_reference(const cv::Mat1f& window_luma, double t_s) {
     const double xy = level.grad_x.dot(level.grad_y);
     level.inverse_hessian = cv::Matx22d(xx, xy, xy, yy).inv();
   }
-  reference_t_s_ = t_s;
 }
 
-std::optional<cv::Point2d> Stabiliser::measure(const cv::Mat& bgr) {
-  const int margin = window_margin_px();
-  const cv::Rect crop = grown_by(window_, margin);
+std::optional<cv::Point2d> Stabiliser::measure(const cv::Mat& bgr, Window& window) {
+  const cv::Rect crop = grown_by(window.rect, window_margin_px());
   cv::cvtColor(bgr(crop), grey_, cv::COLOR_BGR2GRAY);
-  smooth(grey_, smooth_);
-  cv::Mat half;
-  cv::pyrDown(smooth_, half);
-  const Level &fine = levels_[0], &coarse = levels_[1];
-  const auto coarse_shift =
-      align(half, coarse.reference, coarse.grad_x, coarse.grad_y, coarse.inverse_hessian, {},
-            params_.max_shift_px / 2, window_luma_);
+  filter(grey_, smooth_, scratch_);
+  cv::pyrDown(smooth_, half_);
+  const Level &fine = window.levels[0], &coarse = window.levels[1];
+  cv::Mat1f scratch;
+  const auto coarse_shift = align(half_, coarse.reference, coarse.grad_x, coarse.grad_y,
+                                  coarse.inverse_hessian, {}, params_.max_shift_px / 2, scratch);
   if (!coarse_shift) return std::nullopt;
   return align(smooth_, fine.reference, fine.grad_x, fine.grad_y, fine.inverse_hessian,
-               2.0 * *coarse_shift, params_.max_shift_px, window_luma_);
+               2.0 * *coarse_shift, params_.max_shift_px, scratch);
 }
 
 int Stabiliser::window_margin_px() const {
@@ -99,14 +119,17 @@ int Stabiliser::window_margin_px() const {
   return 2 * int(std::ceil((params_.max_shift_px + 2) / 2));
 }
 
-bool Stabiliser::choose_window(const cv::Mat& bgr) {
+bool Stabiliser::choose_windows(const cv::Mat& bgr) {
+  windows_.clear();
   const int margin = window_margin_px();
-  const int side = std::min({params_.window_px, bgr.cols - 2 * margin, bgr.rows - 2 * margin}) &
-                   ~1;  // even, for the half-resolution level
+  // Small enough that 3 x 2 windows fit side by side; even, for the half-resolution level.
+  const int side =
+      std::min({params_.window_px, (bgr.cols - 2 * margin) / 3, (bgr.rows * 2 / 3 - margin) / 2}) &
+      ~1;
   if (side < 32) return false;
-  cv::Mat grey, luma;
+  cv::Mat grey, luma, scratch;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  smooth(grey, luma);
+  filter(grey, luma, scratch);
   cv::Mat1f gx, gy;
   cv::Sobel(luma, gx, CV_32F, 1, 0, 3, 1.0 / 8);
   cv::Sobel(luma, gy, CV_32F, 0, 1, 3, 1.0 / 8);
@@ -119,45 +142,99 @@ bool Stabiliser::choose_window(const cv::Mat& bgr) {
     return s(r.y + r.height, r.x + r.width) - s(r.y, r.x + r.width) - s(r.y + r.height, r.x) +
            s(r.y, r.x);
   };
-  // The window whose weaker direction of texture is strongest (Shi and Tomasi's criterion for a
-  // trackable feature, on the whole window), on a grid of quarter-window steps.
-  double best = -1;
-  const int step = std::max(side / 4, 1);
-  for (int y = margin; y + side + margin <= bgr.rows; y += step)
+  // Windows ranked by the strength of their weaker direction of texture (Shi and Tomasi's
+  // criterion for a trackable feature, on the whole window), on a grid of half-window steps;
+  // the best ones that do not overlap are kept.
+  std::vector<std::pair<double, cv::Rect>> ranked;
+  const int step = std::max(side / 2, 1);
+  // Only below the top third of the view: a mast camera sees land there, while above the
+  // horizon clouds drift through a window and carry its measure with them.
+  for (int y = std::max(margin, bgr.rows / 3); y + side + margin <= bgr.rows; y += step)
     for (int x = margin; x + side + margin <= bgr.cols; x += step) {
       const cv::Rect r(x, y, side, side);
-      const double structure = smaller_eigenvalue(sum(0, r), sum(1, r), sum(2, r));
-      if (structure > best) {
-        best = structure;
-        window_ = r;
-      }
+      const double structure = smaller_eigenvalue(sum(0, r), sum(1, r), sum(2, r)) / r.area();
+      if (structure >= kMinStructure) ranked.emplace_back(structure, r);
     }
-  if (!(best / (double(side) * side) >= kMinStructure)) return false;
-  window_luma_ = luma(window_).clone();
-  return true;
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [structure, rect] : ranked) {
+    if (int(windows_.size()) >= params_.windows) break;
+    if (std::any_of(windows_.begin(), windows_.end(),
+                    [&](const Window& w) { return (w.rect & rect).area() > 0; }))
+      continue;
+    Window w;
+    w.rect = rect;
+    // Filtered as measure() filters: from the window and its margin alone.
+    cv::cvtColor(bgr(grown_by(rect, margin)), grey_, cv::COLOR_BGR2GRAY);
+    filter(grey_, smooth_, scratch_);
+    w.luma = smooth_(cv::Rect(margin, margin, side, side)).clone();
+    windows_.push_back(std::move(w));
+  }
+  return !windows_.empty();
+}
+
+void Stabiliser::start_reference(const cv::Mat& bgr, double t_s) {
+  if (choose_windows(bgr))
+    for (Window& w : windows_)
+      set_reference(w);
+  reference_t_s_ = t_s;
+}
+
+std::optional<cv::Point2d> Stabiliser::measure_shift(const cv::Mat& bgr) {
+  std::vector<std::pair<Window*, cv::Point2d>> measured;
+  for (Window& w : windows_)
+    if (w.strikes < kStrikesToRetire)
+      if (const auto s = measure(bgr, w)) measured.emplace_back(&w, *s);
+  // A shake moves every window alike; clouds or shadows drifting through a window move its
+  // content alone, and a window whose texture runs one way (a ridge line) leaves the other axis
+  // loose. The shift is the mean of the largest group of windows that agree with one of them
+  // within agreement_px, when it holds windows_agreeing of them.
+  std::vector<std::size_t> best;
+  for (const auto& [anchor_window, anchor] : measured) {
+    std::vector<std::size_t> group;
+    for (std::size_t k = 0; k < measured.size(); ++k)
+      if (cv::norm(measured[k].second - anchor) <= params_.agreement_px) group.push_back(k);
+    if (group.size() > best.size()) best = std::move(group);
+  }
+  if (int(best.size()) < params_.windows_agreeing) return std::nullopt;
+  // A window out of the group kStrikesToRetire measured frames in a row follows content of its
+  // own and is no longer asked (until the windows are chosen anew with the next reference).
+  for (std::size_t k = 0; k < measured.size(); ++k) {
+    Window& w = *measured[k].first;
+    w.strikes = std::find(best.begin(), best.end(), k) != best.end() ? 0 : w.strikes + 1;
+  }
+  cv::Point2d shift;
+  for (std::size_t k : best)
+    shift += measured[k].second / double(best.size());
+  return shift;
 }
 
 std::optional<cv::Point2d> Stabiliser::apply(const cv::Mat& bgr, double t_s, cv::Mat& out) {
   if (!params_.enabled) return std::nullopt;
+  last_shift_px_ = {};
   if (bgr.size() != frame_size_) {
     frame_size_ = bgr.size();
-    last_shift_px_ = {};
-    usable_ = choose_window(bgr);
-    if (usable_) set_reference(window_luma_, t_s);
+    recent_.assign(1, cv::Point2d());  // the reference frame itself
+    start_reference(bgr, t_s);
     return std::nullopt;
   }
-  if (!usable_) return std::nullopt;
-  const std::optional<cv::Point2d> shift = measure(bgr);
-  last_shift_px_ = shift.value_or(cv::Point2d());
+  const std::optional<cv::Point2d> shift = measure_shift(bgr);
   if (!shift) return std::nullopt;
-  // Renewed from the stabilised window, so the reference keeps the first frame's alignment.
-  if (t_s - reference_t_s_ >= params_.reference_period_s) set_reference(window_luma_, t_s);
-  if (std::hypot(shift->x, shift->y) < params_.min_shift_px) return std::nullopt;
-  // out(x) = bgr(x + shift): the content moved by shift is moved back.
-  const cv::Matx23d back(1, 0, shift->x, 0, 1, shift->y);
-  cv::warpAffine(bgr, out, back, bgr.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_REPLICATE);
-  return shift;
+  last_shift_px_ = *shift;
+  recent_.push_back(*shift);
+  if (int(recent_.size()) > kShakeFrames) recent_.pop_front();
+  const bool still = cv::norm(*shift) < params_.min_shift_px;
+  const bool compensate = !still && shaking();
+  if (compensate) {
+    // out(x) = bgr(x + shift): the content moved by shift is moved back.
+    const cv::Matx23d back(1, 0, shift->x, 0, 1, shift->y);
+    cv::warpAffine(bgr, out, back, bgr.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                   cv::BORDER_REPLICATE);
+  }
+  // Renewed from a frame aligned with the reference, so it keeps the first frame's alignment.
+  if ((still || compensate) && t_s - reference_t_s_ >= params_.reference_period_s)
+    start_reference(compensate ? out : bgr, t_s);
+  return compensate ? shift : std::nullopt;
 }
 
 }  // namespace vigil::detect

@@ -43,23 +43,32 @@ double blurred_difference(const cv::Mat& a, const cv::Mat& b, cv::Rect roi) {
 
 }  // namespace
 
-TEST_CASE("the stabiliser measures sub-pixel shifts and moves the frame back", "[detect][stab]") {
+TEST_CASE("the stabiliser measures sub-pixel shifts and moves a shaking view back",
+          "[detect][stab]") {
   const cv::Mat view = ridge_view();
   Stabiliser stabiliser;
   cv::Mat out;
   CHECK_FALSE(stabiliser.apply(vigil::test::with_noise(view, 0), 0, out));  // the reference
-  const cv::Point2d shifts[] = {{0.37, -0.81}, {-1.6, 1.2}, {2.5, -0.3}, {-0.9, -1.9}};
+  const cv::Point2d shifts[] = {{0.37, -0.81}, {-1.6, 1.2},  {2.5, -0.3}, {-0.9, -1.9},
+                                {0.8, 0.6},    {-0.2, -1.1}, {1.3, 0.9},  {-1.4, 0.2}};
   int k = 1;
   for (const cv::Point2d s : shifts) {
+    CAPTURE(k);
     const cv::Mat frame = vigil::test::with_noise(shifted(view, s.x, s.y), k);
-    const auto measured = stabiliser.apply(frame, k++, out);
-    REQUIRE(measured);
-    CHECK(measured->x == Approx(s.x).margin(0.05));
-    CHECK(measured->y == Approx(s.y).margin(0.05));
-    // Back onto the reference: seen through a blur that hides noise and interpolation, the
-    // frame differs from the reference view by a fraction of what it did.
-    const cv::Rect inner(8, 8, kSize.width - 16, kSize.height - 16);
-    CHECK(blurred_difference(out, view, inner) < 0.25 * blurred_difference(frame, view, inner));
+    const auto compensated = stabiliser.apply(frame, k, out);
+    CHECK(stabiliser.last_shift_px().x == Approx(s.x).margin(0.05));
+    CHECK(stabiliser.last_shift_px().y == Approx(s.y).margin(0.05));
+    // From the second frame after the reference on, two steps tell a shake
+    // (StabiliserParams::shake_min_px).
+    REQUIRE(compensated.has_value() == (k >= 2));
+    if (compensated) {
+      CHECK(*compensated == stabiliser.last_shift_px());
+      // Back onto the reference: seen through a blur that hides noise and interpolation, the
+      // frame differs from the reference view by a fraction of what it did.
+      const cv::Rect inner(8, 8, kSize.width - 16, kSize.height - 16);
+      CHECK(blurred_difference(out, view, inner) < 0.25 * blurred_difference(frame, view, inner));
+    }
+    ++k;
   }
 }
 
@@ -69,63 +78,75 @@ TEST_CASE("the stabiliser's measure ignores an exposure step", "[detect][stab]")
   cv::Mat out, brighter;
   stabiliser.apply(view, 0, out);
   shifted(view, 0.6, -0.4).convertTo(brighter, -1, 1.12, 4);  // +12 % gain and an offset
-  const auto measured = stabiliser.apply(brighter, 1, out);
-  REQUIRE(measured);
-  CHECK(measured->x == Approx(0.6).margin(0.05));
-  CHECK(measured->y == Approx(-0.4).margin(0.05));
+  stabiliser.apply(brighter, 1, out);
+  CHECK(stabiliser.last_shift_px().x == Approx(0.6).margin(0.05));
+  CHECK(stabiliser.last_shift_px().y == Approx(-0.4).margin(0.05));
 }
 
-TEST_CASE("the stabiliser leaves still frames, flat views and large jumps alone",
+TEST_CASE("the stabiliser leaves still and creeping views, flat views and large jumps alone",
           "[detect][stab]") {
   cv::Mat out;
+  const cv::Mat view = ridge_view();
   SECTION("a still mast: the frames are handed on untouched") {
-    const cv::Mat view = ridge_view();
     Stabiliser stabiliser;
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < 10; ++k) {
       out.release();
       CHECK_FALSE(stabiliser.apply(vigil::test::with_noise(view, k), k, out));
       CHECK(out.empty());
-      CHECK(std::hypot(stabiliser.last_shift_px().x, stabiliser.last_shift_px().y) < 0.05);
+      CHECK(cv::norm(stabiliser.last_shift_px()) < 0.05);
+    }
+  }
+  SECTION("a steady creep, what clouds drifting through every window measure, is not a shake") {
+    Stabiliser stabiliser;
+    stabiliser.apply(view, 0, out);
+    for (int k = 1; k < 12; ++k) {
+      CHECK_FALSE(stabiliser.apply(vigil::test::with_noise(shifted(view, 0.1 * k, 0), k), k, out));
+      CHECK(stabiliser.last_shift_px().x == Approx(0.1 * k).margin(0.05));
     }
   }
   SECTION("a view without texture (fog, a blank sky): nothing to measure on") {
     const cv::Mat grey(kSize, CV_8UC3, cv::Scalar(128, 128, 128));
     Stabiliser stabiliser;
     stabiliser.apply(vigil::test::with_noise(grey, 0), 0, out);
-    CHECK_FALSE(stabiliser.apply(shifted(vigil::test::with_noise(grey, 1), 1.0, 0.5), 1, out));
-    CHECK(stabiliser.last_shift_px() == cv::Point2d());
+    for (int k = 1; k < 8; ++k) {
+      const double dx = k % 2 ? 1.0 : -1.0;
+      CHECK_FALSE(stabiliser.apply(shifted(vigil::test::with_noise(grey, k), dx, 0.5), k, out));
+      CHECK(stabiliser.last_shift_px() == cv::Point2d());
+    }
   }
   SECTION("a jump beyond max_shift_px (a preset change, a knock) is not compensated") {
-    const cv::Mat view = ridge_view();
     Stabiliser stabiliser;
     stabiliser.apply(view, 0, out);
-    CHECK_FALSE(stabiliser.apply(shifted(view, 7.0, 0.0), 1, out));
+    for (int k = 1; k < 8; ++k) {
+      CHECK_FALSE(stabiliser.apply(shifted(view, k % 2 ? 7.0 : -7.0, 0.0), k, out));
+      CHECK(stabiliser.last_shift_px() == cv::Point2d());
+    }
   }
   SECTION("switched off, it does nothing") {
-    const cv::Mat view = ridge_view();
     StabiliserParams off;
     off.enabled = false;
     Stabiliser stabiliser(off);
     stabiliser.apply(view, 0, out);
-    CHECK_FALSE(stabiliser.apply(shifted(view, 1.0, 1.0), 1, out));
+    for (int k = 1; k < 8; ++k)
+      CHECK_FALSE(stabiliser.apply(shifted(view, k % 2 ? 1.0 : -1.0, 1.0), k, out));
   }
 }
 
-TEST_CASE("the stabiliser's reference follows the view and keeps the first frame's alignment",
+TEST_CASE("the stabiliser's renewed reference keeps the first frame's alignment",
           "[detect][stab]") {
-  // A permanent 1.5-px offset after the first frame, over more than one reference period: every
-  // frame is still measured against the first frame's alignment.
+  // A shake about a 1.5-px offset, over several reference periods: every frame is still
+  // measured against the first frame's alignment.
   const cv::Mat view = ridge_view();
   StabiliserParams p;
   p.reference_period_s = 3;
   Stabiliser stabiliser(p);
   cv::Mat out;
   stabiliser.apply(view, 0, out);
-  for (int k = 1; k <= 10; ++k) {
-    const auto measured =
-        stabiliser.apply(vigil::test::with_noise(shifted(view, 1.5, 0), k), k, out);
-    REQUIRE(measured);
-    CHECK(measured->x == Approx(1.5).margin(0.05));
+  for (int k = 1; k <= 12; ++k) {
+    const double dx = 1.5 + (k % 2 ? 0.6 : -0.6), dy = k % 3 ? 0.4 : -0.5;
+    stabiliser.apply(vigil::test::with_noise(shifted(view, dx, dy), k), k, out);
+    CHECK(stabiliser.last_shift_px().x == Approx(dx).margin(0.05));
+    CHECK(stabiliser.last_shift_px().y == Approx(dy).margin(0.05));
   }
 }
 
@@ -150,7 +171,9 @@ TEST_CASE("on a shaking mast the skyline raises no region, and a plume still ala
   for (const Method method : {Method::m1, Method::m3}) {
     CAPTURE(to_string(method));
     struct Seen {
-      int skyline_regions = 0;  // regions off the plume
+      // Regions off the plume once the plume has started: the stabiliser tells a shake from the
+      // second frame on, and Method 3's running mean of the frames forgets the first one.
+      int skyline_regions = 0;
       bool plume_alarm = false;
     };
     const auto run = [&](bool stabilise) {
@@ -162,7 +185,7 @@ TEST_CASE("on a shaking mast the skyline raises no region, and a plume still ala
       Seen seen;
       for (int k = 0; k < int(frames.size()); ++k)
         for (const auto& r : detector->process(frames[std::size_t(k)], k).regions) {
-          seen.skyline_regions += (r.bbox & around_plume).area() == 0;
+          seen.skyline_regions += k >= 10 && (r.bbox & around_plume).area() == 0;
           seen.plume_alarm |= r.alarm && r.bbox.contains(source);
         }
       return seen;

@@ -7,28 +7,45 @@
 // high-contrast edge becomes foreground as it moves across its pixel, frame after frame.
 //
 // The shift is a translation, measured with sub-pixel accuracy by Lucas-Kanade (Gauss-Newton on
-// the reference's gradients, two pyramid levels) on the most textured window of the reference,
-// with brightness normalised so that exposure steps and light ramps do not bias it.
+// the reference's gradients, two pyramid levels) in several textured windows of the land, with
+// slow shading filtered out and brightness normalised so that cloud shadows, exposure steps and
+// light ramps do not bias it. It is compensated only when windows agree on it and when it jumps
+// from frame to frame as a shake does: what else moves a window's content (clouds, shadows,
+// smoke) moves it alone, or steadily.
 
 #include <opencv2/core.hpp>
 
+#include <deque>
 #include <optional>
+#include <vector>
 
 namespace vigil::detect {
 
 struct StabiliserParams {
   bool enabled = true;
-  // Side of the square window the shift is measured on, px: ~100 000 pixels, enough texture on
-  // any terrain, ~1 ms per frame (our choice).
-  int window_px = 320;
+  // Side of the square windows the shift is measured in, px (smaller when 3 x 2 of them do not
+  // fit in the frame below its top third), and how many: the most textured that do not overlap,
+  // ranked by the weaker direction of their texture (our choice).
+  int window_px = 256;
+  int windows = 6;
+  // A shift is the mean of the largest group of windows that measure it within agreement_px of
+  // one of them, and is compensated only when the group holds windows_agreeing windows; a
+  // window out of the group 3 measured frames in a row is no longer asked (our choice).
+  int windows_agreeing = 2;
+  double agreement_px = 0.1;
+  // Only a shaking mast is compensated: the measured shift must jump from frame to frame by
+  // this much, px RMS about its mean step, over the last 8 frames. A view whose measured shift
+  // creeps steadily is one whose windows hold drifting clouds or shadows (a mast does not creep
+  // by tenths of a pixel per second), and warping it would move the still land (our choice).
+  double shake_min_px = 0.2;
   // Largest shift measured, px; a larger one (a preset change, a knock) is not compensated.
   double max_shift_px = 4.0;
   // Shifts below this are not compensated, px: a still mast's frames are handed on untouched,
   // and the warp's interpolation does not blur them (our choice; the estimate's noise on still
   // frames of the suite is ~0.01 px).
   double min_shift_px = 0.05;
-  // The reference is renewed from the stabilised frame this often, s, so that it follows the
-  // sun's slow change of shading (our choice).
+  // The reference (and its windows) is renewed from a frame aligned with it this often, s, so
+  // that it follows the sun's slow change of shading (our choice).
   double reference_period_s = 600.0;
 };
 
@@ -38,9 +55,9 @@ class Stabiliser {
 
   // Shifts bgr (8-bit, 3 channels) back onto the reference into out and returns the shift it
   // compensated, px (content of this frame at x was at x - shift in the reference); returns
-  // nullopt and copies nothing when the shift is too small, not measurable or too large, in which
-  // case the caller uses bgr as it is. The first frame (or one after a size change) becomes the
-  // reference.
+  // nullopt and writes nothing when the shift is too small, not measurable, too large or not a
+  // shake, in which case the caller uses bgr as it is. The first frame (or one after a size
+  // change) becomes the reference.
   std::optional<cv::Point2d> apply(const cv::Mat& bgr, double t_s, cv::Mat& out);
 
   // The last frame's measured shift, px (zero before a reference exists or when unmeasurable).
@@ -51,21 +68,28 @@ class Stabiliser {
     cv::Mat1f reference, grad_x, grad_y;  // normalised to zero mean and unit deviation
     cv::Matx22d inverse_hessian;
   };
-  // Picks the most textured window of the first frame; false when none has texture enough.
-  bool choose_window(const cv::Mat& bgr);
-  void set_reference(const cv::Mat1f& window_luma, double t_s);
-  std::optional<cv::Point2d> measure(const cv::Mat& bgr);
+  struct Window {
+    cv::Rect rect;    // in frame coordinates
+    Level levels[2];  // full resolution, half resolution
+    cv::Mat1f luma;   // the reference's view of it, filtered
+    int strikes = 0;  // measured frames in a row out of the agreeing group
+  };
+  // Picks the most textured windows of the first frame; false when none has texture enough.
+  bool choose_windows(const cv::Mat& bgr);
+  void start_reference(const cv::Mat& bgr, double t_s);
+  void set_reference(Window& window);
+  std::optional<cv::Point2d> measure(const cv::Mat& bgr, Window& window);
+  std::optional<cv::Point2d> measure_shift(const cv::Mat& bgr);
   int window_margin_px() const;
+  bool shaking() const;
 
   StabiliserParams params_;
   cv::Size frame_size_;
-  bool usable_ = false;  // a window with texture enough was found
-  cv::Rect window_;      // in frame coordinates
-  Level levels_[2];      // full resolution, half resolution
+  std::vector<Window> windows_;
   double reference_t_s_ = 0;
   cv::Point2d last_shift_px_;
-  cv::Mat crop_, grey_, smooth_;
-  cv::Mat1f window_luma_;
+  std::deque<cv::Point2d> recent_;  // the last frames' measured shifts
+  cv::Mat grey_, smooth_, half_, scratch_;
 };
 
 }  // namespace vigil::detect
