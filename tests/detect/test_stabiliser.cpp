@@ -132,6 +132,36 @@ TEST_CASE("the stabiliser leaves still and creeping views, flat views and large 
   }
 }
 
+TEST_CASE("the stabiliser: content drifting through one window does not carry the measure",
+          "[detect][stab]") {
+  // The most textured patch of the land (a chequer, what the windows are chosen for) drifts
+  // 0.3 px per frame, as a cloud's shadow or a plume does, while the whole view shakes.
+  const cv::Mat view = ridge_view();
+  cv::Mat texture(50, 50, CV_8UC3);
+  for (int v = 0; v < texture.rows; ++v)
+    for (int u = 0; u < texture.cols; ++u)
+      texture.at<cv::Vec3b>(v, u) = (u / 7 + v / 7) % 2 ? cv::Vec3b(230, 230, 230) : cv::Vec3b();
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 0.8);
+  const auto scene = [&](int k) {
+    cv::Mat frame = view.clone();
+    cv::Mat moved;
+    cv::warpAffine(texture, moved, cv::Matx23d(1, 0, 0.3 * k, 0, 1, 0), texture.size(),
+                   cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    moved.copyTo(frame(cv::Rect(380, 260, 50, 50)));
+    return frame;
+  };
+  Stabiliser stabiliser;
+  cv::Mat out;
+  stabiliser.apply(scene(0), 0, out);
+  for (int k = 1; k < 12; ++k) {
+    CAPTURE(k);
+    const double dx = k % 2 ? 0.7 : -0.5, dy = k % 3 ? -0.6 : 0.8;
+    stabiliser.apply(vigil::test::with_noise(shifted(scene(k), dx, dy), k), k, out);
+    CHECK(stabiliser.last_shift_px().x == Approx(dx).margin(0.05));
+    CHECK(stabiliser.last_shift_px().y == Approx(dy).margin(0.05));
+  }
+}
+
 TEST_CASE("the stabiliser's renewed reference keeps the first frame's alignment",
           "[detect][stab]") {
   // A shake about a 1.5-px offset, over several reference periods: every frame is still
