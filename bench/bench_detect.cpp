@@ -3,7 +3,8 @@
 // MOG2 + contours baseline measured in the same run.
 //
 // Frames are built in code: a textured landscape under a sky with drifting clouds, swaying
-// near-field texture, sensor noise and a growing translucent plume, so every stage has work.
+// near-field texture, sensor noise and a growing translucent plume, so every stage has work; the
+// mast shakes by up to +-1 px, so the stabiliser measures and warps every frame (its worst case).
 #include <malloc.h>
 
 #include <opencv2/core/utility.hpp>
@@ -56,6 +57,8 @@ std::vector<cv::Mat> make_frames(int count) {
     cv::Mat noise(kSize, CV_16SC3);
     rng.fill(noise, cv::RNG::NORMAL, 0, 2);
     cv::add(f, noise, f, cv::noArray(), CV_8UC3);
+    const cv::Matx23d shake(1, 0, rng.uniform(-1.0, 1.0), 0, 1, rng.uniform(-1.0, 1.0));
+    cv::warpAffine(f, f, shake, kSize, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     frames.push_back(f);
   }
   return frames;
@@ -130,6 +133,17 @@ int main() {
     mog2_ms = f.ms_per_frame;
     std::printf("baseline MOG2+contours: %.2f ms/frame, %.1f MB (%zu boxes)\n", f.ms_per_frame,
                 f.heap_mb, boxes);
+  }
+  {
+    // The stabiliser alone, as every method runs it first.
+    detect::Stabiliser stabiliser;
+    cv::Mat out;
+    std::size_t warped = 0;
+    const Figures f = measure(frames, warmup, [&](const cv::Mat& frame, int k) {
+      warped += stabiliser.apply(frame, double(k), out).has_value();
+    });
+    std::printf("stabiliser: %.2f ms/frame, %.1f MB (%zu frames warped)\n", f.ms_per_frame,
+                f.heap_mb, warped);
   }
   std::printf("%-6s %-9s %10s %12s %12s %9s %8s %9s\n", "method", "variant", "ms/frame", "vs MOG2",
               "vs standard", "heap MB", "alarms", "setup ms");

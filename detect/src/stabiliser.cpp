@@ -17,9 +17,10 @@ constexpr double kConvergedPx = 0.005;
 constexpr int kShakeFrames = 8;
 // Measured frames in a row out of the agreeing group that retire a window.
 constexpr int kStrikesToRetire = 3;
-// The smallest mean structure of the window, grey^2 per px^2 (the smaller eigenvalue of the
-// gradients' second-moment matrix per pixel): below it the window is sensor noise (~0.1 after
-// the pre-smoothing at sigma 1.5 DN) or a flat sky, and a shift measured on it would be noise.
+// The smallest mean structure of a window, grey^2 per px^2 (the smaller eigenvalue of the
+// filtered gradients' second-moment matrix per pixel): below it a window holds little more than
+// sensor noise (a flat view with 1.5-DN noise stays below it, tests/detect/test_stabiliser.cpp),
+// and a shift measured in it would be noise.
 constexpr double kMinStructure = 0.1;
 
 // Sensor and JPEG noise smoothed away and the basin of convergence widened (sigma 1 px), and
@@ -106,12 +107,11 @@ std::optional<cv::Point2d> Stabiliser::measure(const cv::Mat& bgr, Window& windo
   filter(grey_, smooth_, scratch_);
   cv::pyrDown(smooth_, half_);
   const Level &fine = window.levels[0], &coarse = window.levels[1];
-  cv::Mat1f scratch;
   const auto coarse_shift = align(half_, coarse.reference, coarse.grad_x, coarse.grad_y,
-                                  coarse.inverse_hessian, {}, params_.max_shift_px / 2, scratch);
+                                  coarse.inverse_hessian, {}, params_.max_shift_px / 2, sampled_);
   if (!coarse_shift) return std::nullopt;
   return align(smooth_, fine.reference, fine.grad_x, fine.grad_y, fine.inverse_hessian,
-               2.0 * *coarse_shift, params_.max_shift_px, scratch);
+               2.0 * *coarse_shift, params_.max_shift_px, sampled_);
 }
 
 int Stabiliser::window_margin_px() const {

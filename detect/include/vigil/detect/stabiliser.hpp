@@ -90,6 +90,7 @@ class Stabiliser {
   cv::Point2d last_shift_px_;
   std::deque<cv::Point2d> recent_;  // the last frames' measured shifts
   cv::Mat grey_, smooth_, half_, scratch_;
+  cv::Mat1f sampled_;
 };
 
 }  // namespace vigil::detect
