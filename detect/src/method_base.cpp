@@ -137,10 +137,12 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       r.stages_passed |= ok ? stage::growth : 0;
       rules &= ok;
     }
+    bool on_water_without_risk = false;
     if (on.fri) {
       const bool ok = measured && passes_fri(r, params);
       r.stages_passed |= ok ? stage::fri : 0;
       rules &= ok;
+      on_water_without_risk = !ok && measured && r.water_pixel_count == r.pixel_count;
     }
     double centroid_y = 0;
     for (int y = 0; y < r.mask.rows; ++y)
@@ -148,17 +150,25 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     track.record(
         {t_s, r.pixel_count, growth_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
-    // is raised; once raised, the method's per-frame clues keep it. Our choice: the rules
+    // is raised; once raised, the method's per-frame clues keep it, but for the two releases
+    // below. Our choice: the rules
     // measure the segmented foreground, which shrinks as the background learns a lasting
     // plume's body (its base and edges stay), while the smoke itself does not shrink below
     // 30 m^2 or stop being over burnable ground. Pooled over four suite seeds, when added:
     // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION_HISTORY.md).
     bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
-    if (on.growth && track.alarmed && measured &&
-        track.still_run().span_s >= longest_still_s(r.distance_median_m, maps_.focal_length_px,
-                                                    outline_cell_px(), params)) {
-      // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
-      // held still for longer than smoke can is a patch of lasting change; the alarm goes.
+    // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
+    // held still for longer than smoke can is a patch of lasting change; the alarm goes.
+    const bool held_still =
+        on.growth && measured &&
+        track.still_run().span_s >=
+            longest_still_s(r.distance_median_m, maps_.focal_length_px, outline_cell_px(), params);
+    // The FRI rule on a raised alarm whose region lies wholly on risk-free water (our choice):
+    // smoke seen against a lake is either rising from the shore, and then its region reaches the
+    // land, or drifted there from a fire whose own region carries the alarm; what stays is
+    // glitter that raised the alarm while its foot touched the shore. Seeds 1-4, when added:
+    // Method 3 adaptive fa 57 -> 47 frames, no smoke frame lost (docs/EVALUATION.md).
+    if (track.alarmed && (held_still || on_water_without_risk)) {
       passed = false;
       track.alarmed = false;
     }
