@@ -23,13 +23,13 @@ constexpr int kStrikesToRetire = 3;
 // and a shift measured in it would be noise.
 constexpr double kMinStructure = 0.1;
 
-// Sensor and JPEG noise smoothed away and the basin of convergence widened (sigma 1 px), and
-// shading slower than a few pixels taken out (sigma 6 px): cloud shadows drifting over the land
-// and light ramps change that part of a view, while the terrain's fine texture, what a shake
-// moves, is in the rest.
+// Sensor and JPEG noise smoothed away and the basin of convergence widened (Gaussian, sigma 1
+// px), and shading slower than a few pixels taken out (a 15-px box mean, sigma ~4 px, at a
+// third of a Gaussian's cost): cloud shadows drifting over the land and light ramps change that
+// part of a view, while the terrain's fine texture, what a shake moves, is in the rest.
 void filter(const cv::Mat& grey, cv::Mat& out, cv::Mat& scratch) {
   grey.convertTo(out, CV_32F);
-  cv::GaussianBlur(out, scratch, cv::Size(0, 0), 6.0);
+  cv::blur(out, scratch, cv::Size(15, 15));
   cv::GaussianBlur(out, out, cv::Size(5, 5), 1.0);
   out -= scratch;
 }
@@ -50,17 +50,22 @@ cv::Mat1f normalised(const cv::Mat1f& window) {
 
 // The shift p (px) at which the window of `source` centred at its centre + p matches the level's
 // reference, from the starting guess p. source is the window with a margin on each side; window
-// is scratch space.
-std::optional<cv::Point2d> align(const cv::Mat& source, const cv::Mat1f& reference,
-                                 const cv::Mat1f& grad_x, const cv::Mat1f& grad_y,
-                                 const cv::Matx22d& inverse_hessian, cv::Point2d p,
-                                 double max_shift_px, cv::Mat1f& window) {
+// is scratch space. The error reference - normalised(window) is never formed: its products with
+// the gradients are sums the level keeps and two dot products with the window.
+std::optional<cv::Point2d> align(const cv::Mat& source, const Stabiliser::Level& level,
+                                 cv::Point2d p, double max_shift_px, cv::Mat1f& window) {
   const cv::Point2d centre((source.cols - 1) / 2.0, (source.rows - 1) / 2.0);
   for (int k = 0; k < kIterations; ++k) {
-    cv::getRectSubPix(source, reference.size(), cv::Point2f(centre + p), window, CV_32F);
-    const cv::Mat1f error = reference - normalised(window);
-    const cv::Vec2d b(grad_x.dot(error), grad_y.dot(error));
-    const cv::Vec2d step = inverse_hessian * b;
+    cv::getRectSubPix(source, level.grad_x.size(), cv::Point2f(centre + p), window, CV_32F);
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(window, mean, deviation);
+    const double scale = 1.0 / std::max(deviation[0], 1e-6);
+    const auto b = [&](const cv::Mat1f& grad, double grad_reference, double grad_sum) {
+      return grad_reference - scale * (grad.dot(window) - mean[0] * grad_sum);
+    };
+    const cv::Vec2d step = level.inverse_hessian *
+                           cv::Vec2d(b(level.grad_x, level.grad_x_reference, level.grad_x_sum),
+                                     b(level.grad_y, level.grad_y_reference, level.grad_y_sum));
     p += cv::Point2d(step[0], step[1]);
     if (!(std::abs(p.x) <= max_shift_px && std::abs(p.y) <= max_shift_px)) return std::nullopt;
     if (std::hypot(step[0], step[1]) < kConvergedPx) return p;
@@ -69,6 +74,47 @@ std::optional<cv::Point2d> align(const cv::Mat& source, const cv::Mat1f& referen
 }
 
 }  // namespace
+
+void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  out.create(bgr.size(), bgr.type());
+  const int ix = int(std::floor(shift.x)), iy = int(std::floor(shift.y));
+  // Weights in 1/256: per axis they sum to 256, so every product fits 16 bits.
+  const auto weight = [](double fraction) { return std::uint16_t(std::lround(fraction * 256)); };
+  const std::uint16_t wx1 = weight(shift.x - ix), wy1 = weight(shift.y - iy);
+  const std::uint16_t wx0 = std::uint16_t(256 - wx1), wy0 = std::uint16_t(256 - wy1);
+  const int w = bgr.cols, h = bgr.rows, n = 3 * w;
+  // Columns whose two samples are both inside the frame, where no clamping is needed.
+  const int first = std::clamp(-ix, 0, w), last = std::clamp(w - 2 - ix, -1, w - 1);
+  std::vector<std::uint16_t> rows[2] = {std::vector<std::uint16_t>(std::size_t(n)),
+                                        std::vector<std::uint16_t>(std::size_t(n))};
+  // The horizontal pass of one source row, rounded back to grey levels.
+  const auto horizontal = [&](int y, std::uint16_t* dst) {
+    const std::uint8_t* src = bgr.ptr<std::uint8_t>(std::clamp(y, 0, h - 1));
+    const auto at = [&](int x, int c) { return src[3 * std::clamp(x, 0, w - 1) + c]; };
+    for (int x = 0; x < std::min(first, w); ++x)
+      for (int c = 0; c < 3; ++c)
+        dst[3 * x + c] = std::uint16_t((wx0 * at(x + ix, c) + wx1 * at(x + ix + 1, c) + 128) >> 8);
+    if (first <= last) {
+      const std::uint8_t* a = src + 3 * (first + ix);
+      std::uint16_t* d = dst + 3 * first;
+      for (int k = 0, m = 3 * (last - first + 1); k < m; ++k)
+        d[k] = std::uint16_t((wx0 * a[k] + wx1 * a[k + 3] + 128) >> 8);
+    }
+    for (int x = std::max(last + 1, first); x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        dst[3 * x + c] = std::uint16_t((wx0 * at(x + ix, c) + wx1 * at(x + ix + 1, c) + 128) >> 8);
+  };
+  horizontal(iy, rows[0].data());
+  for (int y = 0; y < h; ++y) {
+    const std::uint16_t* upper = rows[y % 2].data();
+    std::uint16_t* lower = rows[(y + 1) % 2].data();
+    horizontal(y + iy + 1, lower);  // the next output row's upper row
+    std::uint8_t* d = out.ptr<std::uint8_t>(y);
+    for (int k = 0; k < n; ++k)
+      d[k] = std::uint8_t((wy0 * upper[k] + wy1 * lower[k] + 128) >> 8);
+  }
+}
 
 bool Stabiliser::shaking() const {
   // The spread of the frame-to-frame steps of the measured shift about their mean: a shake's
@@ -86,18 +132,22 @@ bool Stabiliser::shaking() const {
   return std::sqrt(sum_squares / double(steps.size())) >= params_.shake_min_px;
 }
 
-void Stabiliser::set_reference(Window& window) {
+void Stabiliser::set_reference(Window& window, const cv::Mat1f& luma) {
   cv::Mat1f half;
-  cv::pyrDown(window.luma, half);
-  const cv::Mat1f* sources[2] = {&window.luma, &half};
+  cv::pyrDown(luma, half);
+  const cv::Mat1f* sources[2] = {&luma, &half};
   for (int l = 0; l < 2; ++l) {
     Level& level = window.levels[l];
-    level.reference = normalised(*sources[l]);
-    cv::Sobel(level.reference, level.grad_x, CV_32F, 1, 0, 3, 1.0 / 8);
-    cv::Sobel(level.reference, level.grad_y, CV_32F, 0, 1, 3, 1.0 / 8);
+    const cv::Mat1f reference = normalised(*sources[l]);
+    cv::Sobel(reference, level.grad_x, CV_32F, 1, 0, 3, 1.0 / 8);
+    cv::Sobel(reference, level.grad_y, CV_32F, 0, 1, 3, 1.0 / 8);
     const double xx = level.grad_x.dot(level.grad_x), yy = level.grad_y.dot(level.grad_y);
     const double xy = level.grad_x.dot(level.grad_y);
     level.inverse_hessian = cv::Matx22d(xx, xy, xy, yy).inv();
+    level.grad_x_reference = level.grad_x.dot(reference);
+    level.grad_y_reference = level.grad_y.dot(reference);
+    level.grad_x_sum = cv::sum(level.grad_x)[0];
+    level.grad_y_sum = cv::sum(level.grad_y)[0];
   }
 }
 
@@ -107,11 +157,9 @@ std::optional<cv::Point2d> Stabiliser::measure(const cv::Mat& bgr, Window& windo
   filter(grey_, smooth_, scratch_);
   cv::pyrDown(smooth_, half_);
   const Level &fine = window.levels[0], &coarse = window.levels[1];
-  const auto coarse_shift = align(half_, coarse.reference, coarse.grad_x, coarse.grad_y,
-                                  coarse.inverse_hessian, {}, params_.max_shift_px / 2, sampled_);
+  const auto coarse_shift = align(half_, coarse, {}, params_.max_shift_px / 2, sampled_);
   if (!coarse_shift) return std::nullopt;
-  return align(smooth_, fine.reference, fine.grad_x, fine.grad_y, fine.inverse_hessian,
-               2.0 * *coarse_shift, params_.max_shift_px, sampled_);
+  return align(smooth_, fine, 2.0 * *coarse_shift, params_.max_shift_px, sampled_);
 }
 
 int Stabiliser::window_margin_px() const {
@@ -167,16 +215,14 @@ bool Stabiliser::choose_windows(const cv::Mat& bgr) {
     // Filtered as measure() filters: from the window and its margin alone.
     cv::cvtColor(bgr(grown_by(rect, margin)), grey_, cv::COLOR_BGR2GRAY);
     filter(grey_, smooth_, scratch_);
-    w.luma = smooth_(cv::Rect(margin, margin, side, side)).clone();
+    set_reference(w, smooth_(cv::Rect(margin, margin, side, side)));
     windows_.push_back(std::move(w));
   }
   return !windows_.empty();
 }
 
 void Stabiliser::start_reference(const cv::Mat& bgr, double t_s) {
-  if (choose_windows(bgr))
-    for (Window& w : windows_)
-      set_reference(w);
+  choose_windows(bgr);
   reference_t_s_ = t_s;
 }
 
@@ -227,9 +273,7 @@ std::optional<cv::Point2d> Stabiliser::apply(const cv::Mat& bgr, double t_s, cv:
   const bool compensate = !still && shaking();
   if (compensate) {
     // out(x) = bgr(x + shift): the content moved by shift is moved back.
-    const cv::Matx23d back(1, 0, shift->x, 0, 1, shift->y);
-    cv::warpAffine(bgr, out, back, bgr.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                   cv::BORDER_REPLICATE);
+    shift_bilinear(bgr, *shift, out);
   }
   // Renewed from a frame aligned with the reference, so it keeps the first frame's alignment.
   if ((still || compensate) && t_s - reference_t_s_ >= params_.reference_period_s)

@@ -26,7 +26,7 @@ struct StabiliserParams {
   // Side of the square windows the shift is measured in, px (smaller when 3 x 2 of them do not
   // fit in the frame below its top third), and how many: the most textured that do not overlap,
   // ranked by the weaker direction of their texture (our choice).
-  int window_px = 256;
+  int window_px = 192;
   int windows = 6;
   // A shift is the mean of the largest group of windows that measure it within agreement_px of
   // one of them, and is compensated only when the group holds windows_agreeing windows; a
@@ -49,6 +49,10 @@ struct StabiliserParams {
   double reference_period_s = 600.0;
 };
 
+// out(x) = bgr(x + shift), bilinear, edges replicated: cv::warpAffine's translation (to within
+// a grey level: weights in 1/256) at a fraction of its cost, two 2-tap passes in 16 bits.
+void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out);
+
 class Stabiliser {
  public:
   explicit Stabiliser(StabiliserParams params = {}) : params_(params) {}
@@ -63,21 +67,25 @@ class Stabiliser {
   // The last frame's measured shift, px (zero before a reference exists or when unmeasurable).
   cv::Point2d last_shift_px() const { return last_shift_px_; }
 
- private:
+  // One pyramid level of a window's reference (public for the alignment's helper).
   struct Level {
-    cv::Mat1f reference, grad_x, grad_y;  // normalised to zero mean and unit deviation
+    cv::Mat1f grad_x, grad_y;  // of the reference normalised to zero mean and unit deviation
     cv::Matx22d inverse_hessian;
+    // Sums over the window: gradient x reference, and the gradient itself.
+    double grad_x_reference = 0, grad_y_reference = 0, grad_x_sum = 0, grad_y_sum = 0;
   };
+
+ private:
   struct Window {
     cv::Rect rect;    // in frame coordinates
     Level levels[2];  // full resolution, half resolution
-    cv::Mat1f luma;   // the reference's view of it, filtered
     int strikes = 0;  // measured frames in a row out of the agreeing group
   };
-  // Picks the most textured windows of the first frame; false when none has texture enough.
+  // Picks the most textured windows of the frame and sets their references; false when none
+  // has texture enough.
   bool choose_windows(const cv::Mat& bgr);
   void start_reference(const cv::Mat& bgr, double t_s);
-  void set_reference(Window& window);
+  void set_reference(Window& window, const cv::Mat1f& luma);  // luma filtered
   std::optional<cv::Point2d> measure(const cv::Mat& bgr, Window& window);
   std::optional<cv::Point2d> measure_shift(const cv::Mat& bgr);
   int window_margin_px() const;
