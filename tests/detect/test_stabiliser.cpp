@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "scenes.hpp"
@@ -42,6 +43,37 @@ double blurred_difference(const cv::Mat& a, const cv::Mat& b, cv::Rect roi) {
 }
 
 }  // namespace
+
+TEST_CASE("shift_bilinear is the exact bilinear translation to within 1.5 grey levels",
+          "[detect][stab]") {
+  // Against bilinear interpolation in double precision, edges replicated (cv::warpAffine's
+  // translation would differ by up to 3 grey levels at the ridge line: it rounds the fraction to
+  // 1/32 px).
+  const cv::Mat view = vigil::test::with_noise(ridge_view(), 3);
+  const auto exact = [&](int u, int v, int c, cv::Point2d s) {
+    const double x = u + s.x, y = v + s.y;
+    const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    const double fx = x - x0, fy = y - y0;
+    const auto at = [&](int xx, int yy) {
+      return double(view.at<cv::Vec3b>(std::clamp(yy, 0, view.rows - 1),
+                                       std::clamp(xx, 0, view.cols - 1))[c]);
+    };
+    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+           fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+  };
+  const cv::Point2d shifts[] = {{0.3, 0.4}, {-0.7, 1.6}, {2.25, -1.5}, {-3.9, -0.05}, {0, 0}};
+  for (const cv::Point2d s : shifts) {
+    CAPTURE(s.x, s.y);
+    cv::Mat ours;
+    shift_bilinear(view, s, ours);
+    double worst = 0;
+    for (int v = 0; v < view.rows; ++v)
+      for (int u = 0; u < view.cols; ++u)
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(ours.at<cv::Vec3b>(v, u)[c] - exact(u, v, c, s)));
+    CHECK(worst <= 1.5);  // weights in 1/256 and a rounding after each pass
+  }
+}
 
 TEST_CASE("the stabiliser measures sub-pixel shifts and moves a shaking view back",
           "[detect][stab]") {

@@ -49,8 +49,9 @@ struct StabiliserParams {
   double reference_period_s = 600.0;
 };
 
-// out(x) = bgr(x + shift), bilinear, edges replicated: cv::warpAffine's translation (to within
-// a grey level: weights in 1/256) at a fraction of its cost, two 2-tap passes in 16 bits.
+// out(x) = bgr(x + shift), bilinear, edges replicated, to within 1.5 grey levels (weights in
+// 1/256, rounded after each of its two 2-tap passes in 16 bits): cv::warpAffine's translation
+// at a third of its cost (and finer: warpAffine rounds the fraction to 1/32 px).
 void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out);
 
 class Stabiliser {
