@@ -151,11 +151,11 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
         {t_s, r.pixel_count, growth_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
     // is raised; once raised, the method's per-frame clues keep it, but for the two releases
-    // below. Our choice: the rules
-    // measure the segmented foreground, which shrinks as the background learns a lasting
-    // plume's body (its base and edges stay), while the smoke itself does not shrink below
-    // 30 m^2 or stop being over burnable ground. Pooled over four suite seeds, when added:
-    // cd +0.004 (m1), +0.005 (m3), no added false alarm (docs/EVALUATION_HISTORY.md).
+    // below. Our choice: the rules measure the segmented foreground, which shrinks as the
+    // background learns a lasting plume's body (its base and edges stay), while the smoke
+    // itself does not shrink below 30 m^2 or stop being over burnable ground. Pooled over four
+    // suite seeds, when added: cd +0.004 (m1), +0.005 (m3), no added false alarm
+    // (docs/EVALUATION_HISTORY.md).
     bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
     // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
     // held still for longer than smoke can is a patch of lasting change; the alarm goes.
