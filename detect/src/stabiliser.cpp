@@ -48,31 +48,6 @@ cv::Mat1f normalised(const cv::Mat1f& window) {
   return out;
 }
 
-// The shift p (px) at which the window of `source` centred at its centre + p matches the level's
-// reference, from the starting guess p. source is the window with a margin on each side; window
-// is scratch space. The error reference - normalised(window) is never formed: its products with
-// the gradients are sums the level keeps and two dot products with the window.
-std::optional<cv::Point2d> align(const cv::Mat& source, const Stabiliser::Level& level,
-                                 cv::Point2d p, double max_shift_px, cv::Mat1f& window) {
-  const cv::Point2d centre((source.cols - 1) / 2.0, (source.rows - 1) / 2.0);
-  for (int k = 0; k < kIterations; ++k) {
-    cv::getRectSubPix(source, level.grad_x.size(), cv::Point2f(centre + p), window, CV_32F);
-    cv::Scalar mean, deviation;
-    cv::meanStdDev(window, mean, deviation);
-    const double scale = 1.0 / std::max(deviation[0], 1e-6);
-    const auto b = [&](const cv::Mat1f& grad, double grad_reference, double grad_sum) {
-      return grad_reference - scale * (grad.dot(window) - mean[0] * grad_sum);
-    };
-    const cv::Vec2d step = level.inverse_hessian *
-                           cv::Vec2d(b(level.grad_x, level.grad_x_reference, level.grad_x_sum),
-                                     b(level.grad_y, level.grad_y_reference, level.grad_y_sum));
-    p += cv::Point2d(step[0], step[1]);
-    if (!(std::abs(p.x) <= max_shift_px && std::abs(p.y) <= max_shift_px)) return std::nullopt;
-    if (std::hypot(step[0], step[1]) < kConvergedPx) return p;
-  }
-  return std::nullopt;  // not converged: no clear single shift (a large moving object)
-}
-
 }  // namespace
 
 void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
@@ -114,6 +89,32 @@ void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
     for (int k = 0; k < n; ++k)
       d[k] = std::uint8_t((wy0 * upper[k] + wy1 * lower[k] + 128) >> 8);
   }
+}
+
+// The shift p (px) at which the window of `source` centred at its centre + p matches the level's
+// reference, from the starting guess p. source is the window with a margin on each side; window
+// is scratch space. The error reference - normalised(window) is never formed: its products with
+// the gradients are sums the level keeps and two dot products with the window.
+std::optional<cv::Point2d> Stabiliser::align(const cv::Mat& source, const Level& level,
+                                             cv::Point2d p, double max_shift_px,
+                                             cv::Mat1f& window) {
+  const cv::Point2d centre((source.cols - 1) / 2.0, (source.rows - 1) / 2.0);
+  for (int k = 0; k < kIterations; ++k) {
+    cv::getRectSubPix(source, level.grad_x.size(), cv::Point2f(centre + p), window, CV_32F);
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(window, mean, deviation);
+    const double scale = 1.0 / std::max(deviation[0], 1e-6);
+    const auto b = [&](const cv::Mat1f& grad, double grad_reference, double grad_sum) {
+      return grad_reference - scale * (grad.dot(window) - mean[0] * grad_sum);
+    };
+    const cv::Vec2d step = level.inverse_hessian *
+                           cv::Vec2d(b(level.grad_x, level.grad_x_reference, level.grad_x_sum),
+                                     b(level.grad_y, level.grad_y_reference, level.grad_y_sum));
+    p += cv::Point2d(step[0], step[1]);
+    if (!(std::abs(p.x) <= max_shift_px && std::abs(p.y) <= max_shift_px)) return std::nullopt;
+    if (std::hypot(step[0], step[1]) < kConvergedPx) return p;
+  }
+  return std::nullopt;  // not converged: no clear single shift (a large moving object)
 }
 
 bool Stabiliser::shaking() const {

@@ -68,15 +68,14 @@ class Stabiliser {
   // The last frame's measured shift, px (zero before a reference exists or when unmeasurable).
   cv::Point2d last_shift_px() const { return last_shift_px_; }
 
-  // One pyramid level of a window's reference (public for the alignment's helper).
+ private:
+  // One pyramid level of a window's reference.
   struct Level {
     cv::Mat1f grad_x, grad_y;  // of the reference normalised to zero mean and unit deviation
     cv::Matx22d inverse_hessian;
     // Sums over the window: gradient x reference, and the gradient itself.
     double grad_x_reference = 0, grad_y_reference = 0, grad_x_sum = 0, grad_y_sum = 0;
   };
-
- private:
   struct Window {
     cv::Rect rect;    // in frame coordinates
     Level levels[2];  // full resolution, half resolution
@@ -89,6 +88,8 @@ class Stabiliser {
   void set_reference(Window& window, const cv::Mat1f& luma);  // luma filtered
   std::optional<cv::Point2d> measure(const cv::Mat& bgr, Window& window);
   std::optional<cv::Point2d> measure_shift(const cv::Mat& bgr);
+  static std::optional<cv::Point2d> align(const cv::Mat& source, const Level& level, cv::Point2d p,
+                                          double max_shift_px, cv::Mat1f& window);
   int window_margin_px() const;
   bool shaking() const;
 
