@@ -160,7 +160,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
     // held still for longer than smoke can is a patch of lasting change; the alarm goes.
     const bool held_still =
-        on.growth && measured &&
+        on.growth && track.alarmed && measured &&
         track.still_run().span_s >=
             longest_still_s(r.distance_median_m, maps_.focal_length_px, outline_cell_px(), params);
     // The FRI rule on a raised alarm whose region lies wholly on risk-free water (our choice):

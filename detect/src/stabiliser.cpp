@@ -67,18 +67,20 @@ void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
   const auto horizontal = [&](int y, std::uint16_t* dst) {
     const std::uint8_t* src = bgr.ptr<std::uint8_t>(std::clamp(y, 0, h - 1));
     const auto at = [&](int x, int c) { return src[3 * std::clamp(x, 0, w - 1) + c]; };
-    for (int x = 0; x < std::min(first, w); ++x)
-      for (int c = 0; c < 3; ++c)
-        dst[3 * x + c] = std::uint16_t((wx0 * at(x + ix, c) + wx1 * at(x + ix + 1, c) + 128) >> 8);
+    const auto clamped = [&](int from, int to) {  // columns whose samples need clamping
+      for (int x = from; x < to; ++x)
+        for (int c = 0; c < 3; ++c)
+          dst[3 * x + c] =
+              std::uint16_t((wx0 * at(x + ix, c) + wx1 * at(x + ix + 1, c) + 128) >> 8);
+    };
+    clamped(0, std::min(first, w));
     if (first <= last) {
       const std::uint8_t* a = src + 3 * (first + ix);
       std::uint16_t* d = dst + 3 * first;
       for (int k = 0, m = 3 * (last - first + 1); k < m; ++k)
         d[k] = std::uint16_t((wx0 * a[k] + wx1 * a[k + 3] + 128) >> 8);
     }
-    for (int x = std::max(last + 1, first); x < w; ++x)
-      for (int c = 0; c < 3; ++c)
-        dst[3 * x + c] = std::uint16_t((wx0 * at(x + ix, c) + wx1 * at(x + ix + 1, c) + 128) >> 8);
+    clamped(std::max(last + 1, first), w);
   };
   horizontal(iy, rows[0].data());
   for (int y = 0; y < h; ++y) {
