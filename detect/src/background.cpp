@@ -5,34 +5,132 @@
 #include <opencv2/core/hal/intrin.hpp>
 
 namespace vigil::detect {
+namespace {
+// rise_max 0: no limit on the threshold's rise (Collins' form).
+constexpr float kNoLimit = 1e30f;
+// The thin-change test's threshold is kept in 16 bits, in 1/256 of a grey level (up to 256):
+// half the memory of a float plane, and finer than any update it takes.
+constexpr float kFixedOne = 256.0f;
+std::uint16_t to_fixed(float grey) {
+  return cv::saturate_cast<std::uint16_t>(grey * kFixedOne);
+}
+}  // namespace
 
 void add_parameters(ParamTable& table, CollinsParams& params) {
   table.add("alpha", &params.alpha);
   table.add("c", &params.c);
   table.add("t0", &params.t0_grey);
   table.add("t_min", &params.t_min_grey);
+  table.add("rise_max", &params.rise_max);
+  table.add("thin_width_px", &params.thin_width_px);
+  table.add("thin_rise_max", &params.thin_rise_max);
 }
 
 void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale,
                               cv::Mat1b& foreground) {
   foreground.create(luma.size());
+  const bool thin = params_.thin_width_px >= 2;
   if (background_.empty() || background_.size() != luma.size()) {
     luma.convertTo(background_, CV_32F);  // B_0 = I_0
     threshold_ = cv::Mat1f(luma.size(), float(params_.t0_grey));
+    if (thin) thin_threshold_ = cv::Mat1w(luma.size(), to_fixed(float(params_.t0_grey)));
     previous_ = luma.clone();
     before_previous_ = luma.clone();
     foreground.setTo(0);
     return;
   }
-  const float a = float(params_.alpha), a_fg = float(params_.alpha_foreground);
-  const float c = float(params_.c);
-  const float t_min = float(params_.t_min_grey), t_max = float(params_.t_max_grey);
-  const bool three = params_.three_frame;
   const double mean_bg = cv::mean(background_)[0];
   const float gain =
       params_.gain_compensation && mean_bg > 1.0 ? float(cv::mean(luma)[0] / mean_bg) : 1.0f;
   if (!threshold_scale.empty()) CV_Assert(threshold_scale.size() == luma.size());
   ones_.resize(std::size_t(luma.cols), 1.0f);  // the scale of every row when none is given
+  if (thin)
+    apply_rows<true>(luma, threshold_scale, gain, foreground);
+  else
+    apply_rows<false>(luma, threshold_scale, gain, foreground);
+}
+
+void CollinsBackground::thin_change_row(const std::uint8_t* in, const float* bg, const float* th,
+                                        const float* scale, float gain, int cols) {
+  // h = (I - B) minus its mean over the box's pixels that are not foreground to |I - B| > T
+  // (the box cut at the row's ends): their background is held, their I - B is no measure of
+  // what the neighbourhood does. A box of foreground only gives h = 0: the first test has it.
+  const std::size_t n = std::size_t(cols);
+  thin_row_.resize(n);
+  masked_.resize(n);
+  background_flag_.resize(n);
+  box_sum_.resize(n);
+  box_count_.resize(n);
+  float* __restrict d_row = thin_row_.data();
+  float* __restrict masked = masked_.data();
+  float* __restrict flag = background_flag_.data();
+  int u = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 v_gain = cv::v_setall_f32(gain), v_one = cv::v_setall_f32(1.0f);
+  for (; u + 8 <= cols; u += 8) {
+    cv::v_uint32x4 q[2];
+    cv::v_expand(cv::v_load_expand(in + u), q[0], q[1]);
+    for (int k = 0; k < 2; ++k) {
+      const int x = u + 4 * k;
+      const cv::v_float32x4 d =
+          cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[k])) - v_gain * cv::v_load(bg + x);
+      const cv::v_float32x4 background = cv::v_abs(d) <= cv::v_load(th + x) * cv::v_load(scale + x);
+      cv::v_store(d_row + x, d);
+      cv::v_store(masked + x, d & background);
+      cv::v_store(flag + x, v_one & background);
+    }
+  }
+#endif
+  for (; u < cols; ++u) {
+    const float d = float(in[u]) - gain * bg[u];
+    const bool background = std::abs(d) <= th[u] * scale[u];
+    d_row[u] = d;
+    masked[u] = background ? d : 0.0f;
+    flag[u] = background ? 1.0f : 0.0f;
+  }
+  // The box's sums: the centre, then one shifted row at a time (each pass a plain vector add);
+  // at the row's ends the box is cut.
+  std::copy(masked, masked + n, box_sum_.begin());
+  std::copy(flag, flag + n, box_count_.begin());
+  const int radius = std::min(int(params_.thin_width_px) / 2, cols - 1);
+  for (int k = -radius; k <= radius; ++k) {
+    if (k == 0) continue;
+    const int lo = std::max(0, -k), hi = std::min(cols, cols - k);
+    float* __restrict sums = box_sum_.data();
+    float* __restrict counts = box_count_.data();
+    const float* __restrict m = masked + k;
+    const float* __restrict f = flag + k;
+    for (int x = lo; x < hi; ++x) {
+      sums[x] += m[x];
+      counts[x] += f[x];
+    }
+  }
+  // h: I - B less the box's mean; 0 where the box holds no background pixel.
+  const float* __restrict sums = box_sum_.data();
+  const float* __restrict counts = box_count_.data();
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 v_zero = cv::v_setzero_f32();
+  for (; x + 4 <= cols; x += 4) {
+    const cv::v_float32x4 count = cv::v_load(counts + x);
+    const cv::v_float32x4 h =
+        cv::v_load(d_row + x) - cv::v_load(sums + x) / cv::v_max(count, v_one);
+    cv::v_store(d_row + x, cv::v_select(count > v_zero, h, v_zero));
+  }
+#endif
+  for (; x < cols; ++x)
+    d_row[x] = counts[x] > 0 ? d_row[x] - sums[x] / std::max(counts[x], 1.0f) : 0.0f;
+}
+
+template <bool kThin>
+void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale,
+                                   float gain, cv::Mat1b& foreground) {
+  const float a = float(params_.alpha), a_fg = float(params_.alpha_foreground);
+  const float c = float(params_.c);
+  const float rise = params_.rise_max > 0 ? float(params_.rise_max) : kNoLimit;
+  const float thin_rise = params_.thin_rise_max > 0 ? float(params_.thin_rise_max) : kNoLimit;
+  const float t_min = float(params_.t_min_grey), t_max = float(params_.t_max_grey);
+  const bool three = params_.three_frame;
   for (int v = 0; v < luma.rows; ++v) {
     const std::uint8_t* __restrict in = luma.ptr(v);
     std::uint8_t* __restrict prev = previous_.ptr(v);
@@ -42,17 +140,31 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
     float* __restrict bg = background_.ptr<float>(v);
     float* __restrict th = threshold_.ptr<float>(v);
     std::uint8_t* __restrict fg = foreground.ptr(v);
+    const float* __restrict h = nullptr;
+    std::uint16_t* __restrict thin_th = nullptr;
+    if constexpr (kThin) {
+      thin_change_row(in, bg, th, scale, gain, luma.cols);
+      h = thin_row_.data();
+      thin_th = thin_threshold_.ptr<std::uint16_t>(v);
+    }
     int u = 0;
 #if CV_SIMD128
     // Sixteen pixels at a time with OpenCV's universal intrinsics (SSE2 here, NEON on the mast):
     // the same arithmetic as the scalar tail below.
     const cv::v_float32x4 v_gain = cv::v_setall_f32(gain), v_a = cv::v_setall_f32(a);
-    const cv::v_float32x4 v_c = cv::v_setall_f32((1 - a) * c);
+    const cv::v_float32x4 v_c = cv::v_setall_f32(c), v_rate_t = cv::v_setall_f32(1 - a);
+    const cv::v_float32x4 v_rise = cv::v_setall_f32(rise),
+                          v_thin_rise = cv::v_setall_f32(thin_rise);
     const cv::v_float32x4 v_rate_bg = cv::v_setall_f32(1 - a),
                           v_rate_fg = cv::v_setall_f32(1 - a_fg);
     const cv::v_float32x4 v_zero = cv::v_setzero_f32();
     const cv::v_float32x4 v_min = cv::v_setall_f32(t_min), v_max = cv::v_setall_f32(t_max);
     const cv::v_float32x4 v_two_frame = three ? v_zero : (v_zero == v_zero);  // all ones
+    // T's update where stationary: a T + (1 - a) min(c |d|, rise T), clamped.
+    const auto updated_v = [&](cv::v_float32x4 t, cv::v_float32x4 d, cv::v_float32x4 limit) {
+      const cv::v_float32x4 target = cv::v_min(v_c * d, limit * t);
+      return cv::v_min(cv::v_max(cv::v_muladd(v_rate_t, target, v_a * t), v_min), v_max);
+    };
     // 16 bytes per load (unaligned loads are defined; OpenCV's 4-byte v_load_expand_q reads
     // through a misaligned int pointer, which UBSan rightly flags), widened to 4 x 4 floats.
     const auto widen = [](const std::uint8_t* p, cv::v_float32x4 out[4]) {
@@ -64,31 +176,60 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
       for (int k = 0; k < 4; ++k)
         out[k] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[k]));
     };
+    const cv::v_float32x4 v_from_fixed = cv::v_setall_f32(1.0f / kFixedOne),
+                          v_to_fixed = cv::v_setall_f32(kFixedOne);
     for (; u + 16 <= luma.cols; u += 16) {
-      cv::v_float32x4 i4[4], p1_4[4], p2_4[4];
+      cv::v_float32x4 i4[4], p1_4[4], p2_4[4], thin4[4];
       widen(in + u, i4);
       widen(prev + u, p1_4);
       widen(prev2 + u, p2_4);
+      if constexpr (kThin) {
+        cv::v_uint32x4 q[4];
+        cv::v_expand(cv::v_load(thin_th + u), q[0], q[1]);
+        cv::v_expand(cv::v_load(thin_th + u + 8), q[2], q[3]);
+        for (int k = 0; k < 4; ++k)
+          thin4[k] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[k])) * v_from_fixed;
+      }
       for (int k = 0; k < 4; ++k) {
         const int x = u + 4 * k;
         const cv::v_float32x4 i = i4[k], p1 = p1_4[k], p2 = p2_4[k];
         const cv::v_float32x4 b = cv::v_load(bg + x) * v_gain, thr = cv::v_load(th + x);
-        const cv::v_float32x4 t = thr * cv::v_load(scale + x);
+        const cv::v_float32x4 s = cv::v_load(scale + x);
+        const cv::v_float32x4 t = thr * s;
         const cv::v_float32x4 moving =
             (cv::v_absdiff(i, p1) > t) & ((cv::v_absdiff(i, p2) > t) | v_two_frame);
         const cv::v_float32x4 diff = cv::v_absdiff(i, b);
         const cv::v_float32x4 is_fg = diff > t;
+        cv::v_float32x4 any_fg = is_fg;
+        if constexpr (kThin) {
+          const cv::v_float32x4 h_abs = cv::v_abs(cv::v_load(h + x));
+          const cv::v_float32x4 thin_thr = thin4[k];
+          const cv::v_float32x4 thin_fg = h_abs > thin_thr * s;
+          thin4[k] =
+              cv::v_select(moving | thin_fg, thin_thr, updated_v(thin_thr, h_abs, v_thin_rise));
+          any_fg = any_fg | thin_fg;
+        }
         const cv::v_float32x4 rate =
-            cv::v_select(moving, v_zero, cv::v_select(is_fg, v_rate_fg, v_rate_bg));
+            cv::v_select(moving, v_zero, cv::v_select(any_fg, v_rate_fg, v_rate_bg));
         cv::v_store(bg + x, cv::v_muladd(rate, i - b, b));
-        const cv::v_float32x4 t_new = cv::v_min(cv::v_max(v_a * thr + v_c * diff, v_min), v_max);
-        cv::v_store(th + x, cv::v_select(moving | is_fg, thr, t_new));
-        const int bits = cv::v_signmask(is_fg);
+        cv::v_store(th + x, cv::v_select(moving | is_fg, thr, updated_v(thr, diff, v_rise)));
+        const int bits = cv::v_signmask(any_fg);
         for (int j = 0; j < 4; ++j)
           fg[x + j] = (bits >> j) & 1 ? 255 : 0;
       }
+      if constexpr (kThin) {
+        // Back to fixed point, rounded to nearest (even) as cv::saturate_cast is below.
+        cv::v_store(thin_th + u, cv::v_pack_u(cv::v_round(thin4[0] * v_to_fixed),
+                                              cv::v_round(thin4[1] * v_to_fixed)));
+        cv::v_store(thin_th + u + 8, cv::v_pack_u(cv::v_round(thin4[2] * v_to_fixed),
+                                                  cv::v_round(thin4[3] * v_to_fixed)));
+      }
     }
 #endif
+    // T's update where stationary, as above.
+    const auto updated = [&](float t, float d, float limit) {
+      return std::clamp(a * t + (1 - a) * std::min(c * d, limit * t), t_min, t_max);
+    };
     for (; u < luma.cols; ++u) {
       const float i = in[u], p1 = prev[u], p2 = prev2[u];
       const float b = gain * bg[u], thr = th[u];
@@ -96,12 +237,19 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
       const bool moving = (std::abs(i - p1) > t) && (!three || std::abs(i - p2) > t);
       const float diff = std::abs(i - b);
       const bool is_fg = diff > t;
-      fg[u] = is_fg ? 255 : 0;
+      bool any_fg = is_fg;
+      if constexpr (kThin) {
+        const float h_abs = std::abs(h[u]), thin_thr = float(thin_th[u]) * (1.0f / kFixedOne);
+        const bool thin_fg = h_abs > thin_thr * scale[u];
+        if (!moving && !thin_fg) thin_th[u] = to_fixed(updated(thin_thr, h_abs, thin_rise));
+        any_fg = any_fg || thin_fg;
+      }
+      fg[u] = any_fg ? 255 : 0;
       // Stationary: background follows (slowly where foreground); threshold only where
       // background. Moving: both kept.
-      const float rate = moving ? 0.0f : (is_fg ? 1 - a_fg : 1 - a);
+      const float rate = moving ? 0.0f : (any_fg ? 1 - a_fg : 1 - a);
       bg[u] = b + rate * (i - b);
-      th[u] = (moving || is_fg) ? thr : std::clamp(a * thr + (1 - a) * c * diff, t_min, t_max);
+      th[u] = (moving || is_fg) ? thr : updated(thr, diff, rise);
     }
     std::copy(prev, prev + luma.cols, prev2);
     std::copy(in, in + luma.cols, prev);

@@ -19,7 +19,24 @@ namespace {
 enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 
 struct Method3Params {
-  CollinsParams background{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};  // A.3: slow background
+  // A.3: the slow background. With it the thin-change test (our choice, CollinsParams): a far
+  // plume in calm air is a column of a few pixels that comes up through the haze by a grey level
+  // or two a frame, which Collins' threshold outruns (seed 3's smoke14: 9.8 km, 2 px wide). In
+  // the change less its mean over a 9-px row box the slow changes of wide areas cancel, and a
+  // threshold whose rise is limited to 1.25x itself per update cannot outrun the column. Box and
+  // limit from the sweep pooled over seeds 1-4, the box one step short of the sweep's tie-break
+  // (docs/EVALUATION.md, fifteenth pass); limiting the rise of the first test's threshold instead
+  // finds as much smoke and raises an alarm in 1 frame of 7 without smoke (cloud shadows leaving
+  // the far land, haze thinning).
+  CollinsParams background{.alpha = 0.95,
+                           .alpha_foreground = 0.995,
+                           .c = 5.0,
+                           .t0_grey = 6.0,
+                           .t_min_grey = 2.0,
+                           .t_max_grey = 60.0,
+                           .three_frame = true,
+                           .thin_width_px = 9,
+                           .thin_rise_max = 1.25};
   // Slow motion (A.3 step 2) on a running mean of the frames, M_n = a M_n-1 + (1 - a) I_n, not on
   // the frames themselves: sensor and JPEG noise, which changes every frame, falls ~2.4x at
   // a = 0.7 (sqrt((1 + a) / (1 - a))), while smoke, which changes over seconds, passes (a 2.8-s
@@ -185,12 +202,9 @@ class Method3 final : public MethodBase {
       segment(in.bgr);
       segmented_t_s_ = in.t_s;
     }
-    // The running mean in float, handed on rounded to grey levels as the frames are.
-    if (luma_mean_.empty() || !(p_.input_alpha > 0))
-      in.luma.convertTo(luma_mean_, CV_32F);
-    else
-      cv::accumulateWeighted(in.luma, luma_mean_, 1 - p_.input_alpha);
-    luma_mean_.convertTo(slow_luma_, CV_8U);
+    // The running mean in 1/256 grey, handed on rounded to grey levels as the frames are.
+    running_mean_q8(in.luma, 1 - p_.input_alpha, luma_mean_);
+    luma_mean_.convertTo(slow_luma_, CV_8U, 1.0 / 256);
     background_.apply(slow_luma_, threshold_scale(), foreground_);
     return candidates_from(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
                            components_scratch_);
@@ -303,7 +317,7 @@ class Method3 final : public MethodBase {
   CollinsBackground background_;
   ComponentScratch components_scratch_;
   cv::Mat1b context_, foreground_, slow_luma_;
-  cv::Mat1f luma_mean_;
+  cv::Mat1w luma_mean_;  // in 1/256 grey (running_mean_q8)
   double segmented_t_s_ = -1e300;
 };
 

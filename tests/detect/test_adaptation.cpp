@@ -120,20 +120,61 @@ TEST_CASE("an exposure step over the whole frame is not motion, the same step in
   CHECK(fg(45, 45) == 255);
 }
 
+TEST_CASE("Collins' threshold outruns a slow brightening, the rise-limited one does not",
+          "[detect]") {
+  // Method 3's background; a pixel block brightens by 1.2 grey a frame for 15 frames (a far,
+  // calm plume's column coming through the haze), then stays. Collins' threshold follows
+  // c |I - B| = 5x the lag of the background behind the ramp and stays above the lag for good;
+  // limited to rise 2x the threshold per update it cannot.
+  const auto foreground_frames = [](double rise_max) {
+    CollinsParams p{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};
+    p.rise_max = rise_max;
+    CollinsBackground background(p);
+    cv::RNG rng(5);
+    cv::Mat1b fg;
+    int pixel_frames = 0;  // foreground pixels of the block, summed over the frames
+    for (int k = 0; k < 120; ++k) {
+      cv::Mat1b frame(20, 20);
+      rng.fill(frame, cv::RNG::UNIFORM, 97, 104);  // 97-103: sensor noise of +-3 grey
+      const int lift = int(std::lround(1.2 * std::clamp(k - 60, 0, 15)));
+      frame(cv::Rect(8, 5, 4, 10)) += lift;
+      background.apply(frame, cv::Mat1f(), fg);
+      if (k > 60) pixel_frames += cv::countNonZero(fg(cv::Rect(8, 5, 4, 10)));
+    }
+    return pixel_frames;
+  };
+  // Of the block's 40 pixels over 59 frames: Collins' threshold lets through noise specks only.
+  CHECK(foreground_frames(0) <= 10);
+  CHECK(foreground_frames(2) >= 200);
+}
+
 TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "[detect]") {
-  // A reference written from ALGORITHMS.md A.1 (with the exposure gain), on an odd width so that
-  // both the sixteen-pixel path and the scalar tail run.
+  // A reference written from ALGORITHMS.md A.1 (with the exposure gain, and the optional limit
+  // on the threshold's rise and thin-change test), on an odd width so that both the
+  // sixteen-pixel path and the scalar tail run.
   const cv::Size size(103, 7);
-  const CollinsParams p;
+  CollinsParams p;
+  p.rise_max = GENERATE(0.0, 2.0);
+  p.thin_width_px = GENERATE(0.0, 7.0);
+  CAPTURE(p.rise_max, p.thin_width_px);
   CollinsBackground background(p);
-  cv::Mat1f ref_b, ref_t(size, float(p.t0_grey)), scale(size);
+  // H, the thin-change test's threshold, is kept in 1/256 of a grey level.
+  const auto fixed = [](float grey) { return std::nearbyint(grey * 256.0f) / 256.0f; };
+  cv::Mat1f ref_b, ref_t(size, float(p.t0_grey)), ref_h(size, fixed(float(p.t0_grey))), scale(size);
   cv::randu(scale, 0.9, 1.1);
   cv::Mat1b prev, prev2, fg;
   cv::RNG rng(3);
+  const auto updated = [&](float t, float d, double rise_max) {
+    const double target = std::min(p.c * d, rise_max > 0 ? rise_max * t : 1e30);
+    return std::clamp(float(p.alpha * t + (1 - p.alpha) * target), float(p.t_min_grey),
+                      float(p.t_max_grey));
+  };
+  int thin_only = 0;  // pixels found by the thin-change test alone
   for (int k = 0; k < 25; ++k) {
     cv::Mat1b frame(size);
     rng.fill(frame, cv::RNG::UNIFORM, 90, 110);
-    if (k > 10) frame(cv::Rect(20, 2, 30, 3)) += 25;  // something appears
+    if (k > 10) frame(cv::Rect(20, 2, 30, 3)) += 25;                   // something appears
+    if (k > 12) frame(cv::Rect(70, 1, 2, 5)) += std::uint8_t(k - 12);  // a thin column brightens
     background.apply(frame, scale, fg);
     if (k == 0) {
       frame.convertTo(ref_b, CV_32F);
@@ -142,25 +183,45 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
       continue;
     }
     const float gain = float(cv::mean(frame)[0] / cv::mean(ref_b)[0]);
-    for (int v = 0; v < size.height; ++v)
+    for (int v = 0; v < size.height; ++v) {
+      std::vector<float> h(std::size_t(size.width), 0.0f);
+      if (p.thin_width_px > 0) {
+        // h: I - B less its mean over the box's pixels not foreground to the first test.
+        const int radius = int(p.thin_width_px) / 2;
+        const auto d = [&](int x) { return frame(v, x) - gain * ref_b(v, x); };
+        for (int u = 0; u < size.width; ++u) {
+          double sum = 0;
+          int n = 0;
+          for (int x = std::max(0, u - radius); x <= std::min(size.width - 1, u + radius); ++x)
+            if (std::abs(d(x)) <= ref_t(v, x) * scale(v, x)) {
+              sum += d(x);
+              ++n;
+            }
+          h[u] = n > 0 ? float(d(u) - sum / n) : 0.0f;
+        }
+      }
       for (int u = 0; u < size.width; ++u) {
         const float i = frame(v, u), b = gain * ref_b(v, u), t = ref_t(v, u) * scale(v, u);
         const bool moving = std::abs(i - prev(v, u)) > t && std::abs(i - prev2(v, u)) > t;
         const bool is_fg = std::abs(i - b) > t;
+        const bool thin_fg = p.thin_width_px > 0 && std::abs(h[u]) > ref_h(v, u) * scale(v, u);
         INFO("frame " << k << " pixel " << u << "," << v);
-        REQUIRE((fg(v, u) == 255) == is_fg);
+        REQUIRE((fg(v, u) == 255) == (is_fg || thin_fg));
+        thin_only += thin_fg && !is_fg;
         ref_b(v, u) =
-            moving ? b : b + float(is_fg ? 1 - p.alpha_foreground : 1 - p.alpha) * (i - b);
-        if (!moving && !is_fg)
-          ref_t(v, u) =
-              std::clamp(float(p.alpha * ref_t(v, u) + (1 - p.alpha) * p.c * std::abs(i - b)),
-                         float(p.t_min_grey), float(p.t_max_grey));
+            moving ? b
+                   : b + float(is_fg || thin_fg ? 1 - p.alpha_foreground : 1 - p.alpha) * (i - b);
+        if (!moving && !is_fg) ref_t(v, u) = updated(ref_t(v, u), std::abs(i - b), p.rise_max);
+        if (!moving && !thin_fg)
+          ref_h(v, u) = fixed(updated(ref_h(v, u), std::abs(h[u]), p.thin_rise_max));
       }
+    }
     prev.copyTo(prev2);
     frame.copyTo(prev);
     CHECK(cv::norm(background.background(), ref_b, cv::NORM_INF) < 1e-3);
   }
   CHECK(cv::countNonZero(fg) > 0);
+  if (p.thin_width_px > 0) CHECK(thin_only > 0);
 }
 
 TEST_CASE("the distance blur attenuates near horizontal jitter and keeps a rising plume",
@@ -493,4 +554,31 @@ TEST_CASE("maps with NaN or negative coverage, or of the wrong size, are rejecte
   sky_nan.pixel_class(2, 3) = 1;
   sky_nan.coverage_m2(2, 3) = NAN;
   CHECK_NOTHROW(validate_maps(sky_nan, size));
+}
+
+TEST_CASE("the 16-bit running mean follows the float one within 1/256 grey", "[detect]") {
+  cv::RNG rng(9);
+  cv::Mat1w mean;
+  cv::Mat1f reference;
+  for (const double weight_new : {0.3, 0.05, 0.9}) {
+    CAPTURE(weight_new);
+    mean.release();
+    for (int k = 0; k < 200; ++k) {
+      cv::Mat1b frame(9, 37);
+      rng.fill(frame, cv::RNG::UNIFORM, 0, 256);  // the whole range, to test for overflow
+      running_mean_q8(frame, weight_new, mean);
+      if (k == 0)
+        frame.convertTo(reference, CV_32F);
+      else
+        cv::accumulateWeighted(frame, reference, weight_new);
+      cv::Mat1f got;
+      mean.convertTo(got, CV_32F, 1.0 / 256);
+      // Each update rounds to 1/256 grey; the errors decay as the mean forgets.
+      REQUIRE(cv::norm(got, reference, cv::NORM_INF) <= 1.0 / 256 / weight_new + 1e-3);
+    }
+  }
+  // A weight of 1 (no mean) is the frame itself.
+  const cv::Mat1b frame(4, 4, std::uint8_t(77));
+  running_mean_q8(frame, 1.0, mean);
+  CHECK(mean(2, 2) == 77 * 256);
 }

@@ -312,7 +312,8 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
   // The patch above, 1 km away through a 1000-px lens (1 m per pixel): smoke at 0.5 m/s moves
   // its outline by 8 px within 16 s. With the frozen-region rule off, the dynamics raise the
   // alarm once the patch has grown; then it holds still to the pixel from frame 16 on, and is
-  // released from frame 32 on.
+  // released from frame 32 on. (Without the thin-change test, whose pixels at the crisp patch's
+  // rim come and go for a few frames more and so delay the release.)
   const auto late_alarms = [](double focal_length_px) {
     auto maps = flat_maps(kSize, 2.0, 0.6, 1000, 1000);
     maps.focal_length_px = focal_length_px;
@@ -320,6 +321,7 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
     c.method = Method::m3;
     c.variant = Variant::adaptive;
     c.overrides["frozen_steps"] = 0;
+    c.overrides["thin_width_px"] = 0;
     auto d = make_detector(c, maps);
     const cv::Mat bg = vigil::test::textured_background(kSize);
     int first_alarm = -1, late = 0;
@@ -652,4 +654,65 @@ TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw fra
   CHECK(alarms(0.0, 0.15) <= 10);
   CHECK(alarms(0.7, 0.0) == 0);
   CHECK(alarms(0.0, 0.0) == 0);
+}
+
+namespace {
+
+// Far land through haze, and over it from frame 10 on a calm distant plume's column: 2 px wide,
+// growing upwards from row kBaseRow by 1 px every 2 s from 6 px, its opacity coming up over
+// `ramp_frames` frames to 0.4 of a bluish white. With `broad`, a soft-edged 150 x 24-px band
+// instead, brightening the same way: a cloud shadow leaving the land, or haze thinning.
+cv::Mat slow_brightening_frame(const cv::Mat& bg, int k, int ramp_frames, bool broad) {
+  if (k < 10) return vigil::test::with_noise(bg, k);
+  const float opacity = 0.8f * std::min(1.0f, float(k - 10) / float(ramp_frames));
+  cv::Mat1f alpha(bg.size(), 0.0f);
+  if (broad) {
+    alpha(cv::Rect(85, kBaseRow - 24, 150, 24)).setTo(opacity);
+    cv::GaussianBlur(alpha, alpha, cv::Size(0, 0), 4.0);
+  } else {
+    for (int h = 0; h < 20; ++h)  // thinning upwards: as it thickens, its visible top rises
+      alpha(cv::Rect(kSource.x, kBaseRow - 1 - h, 2, 1)).setTo(opacity * (1 - h / 20.0f));
+  }
+  cv::Mat frame = bg.clone();
+  const cv::Vec3f white(225, 215, 205);
+  for (int v = 0; v < bg.rows; ++v)
+    for (int u = 0; u < bg.cols; ++u) {
+      const float a = alpha(v, u);
+      if (a <= 0) continue;
+      auto& p = frame.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c)
+        p[c] = cv::saturate_cast<uchar>((1 - a) * p[c] + a * white[c]);
+    }
+  return vigil::test::with_noise(frame, k);
+}
+
+}  // namespace
+
+TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens slowly",
+          "[detect][m3]") {
+  const cv::Mat bg = hazy_background(0.3, cv::Scalar(165, 170, 160));
+  const auto alarms = [&](double thin_width_px, int ramp_frames, bool broad, double rise_max = 0) {
+    auto d = standard_with(Method::m3, {{"thin_width_px", thin_width_px}, {"rise_max", rise_max}});
+    int n = 0;
+    for (int k = 0; k < 90; ++k)
+      for (const auto& r : d->process(slow_brightening_frame(bg, k, ramp_frames, broad), k).regions)
+        n += r.alarm;
+    return n;
+  };
+  // The column comes up over 15 to 65 s: Collins' threshold, which follows 5x the background's
+  // lag, outruns it; the thin-change test (the default) finds it.
+  for (const int ramp_frames : {15, 35, 65}) {
+    CAPTURE(ramp_frames);
+    CHECK(alarms(7, ramp_frames, false) >= 30);  // of 80 frames
+    CHECK(alarms(0, ramp_frames, false) == 0);
+  }
+  // A broad band brightening as slowly (over 50 or 80 s: a cloud shadow leaving, haze thinning)
+  // cancels in the thin-change test; limiting the rise of the first test's threshold instead
+  // would raise an alarm on it. (Faster, over 15-35 s, the band's edges are found; over 25 s
+  // Collins' test alone alarms on it too.)
+  for (const int ramp_frames : {50, 80}) {
+    CAPTURE(ramp_frames);
+    CHECK(alarms(7, ramp_frames, true) == 0);
+    CHECK(alarms(0, ramp_frames, true, 2) >= 40);
+  }
 }

@@ -6,6 +6,8 @@
 //   foreground <=> |I_n - B_n| > T_n
 //   B_{n+1} = a B_n + (1 - a) I_n,  T_{n+1} = a T_n + (1 - a) c |I_n - B_n|   where stationary
 // The adaptive variants multiply T_n by the per-pixel scale of §5 (ParameterMaps).
+// Optionally (Method 3, our choice) a second test on the same background finds thin changes
+// that brighten too slowly for T_n: see CollinsParams::thin_width_px.
 
 #include <opencv2/core.hpp>
 
@@ -31,9 +33,24 @@ struct CollinsParams {
   // mean(I) / mean(B), so an auto-exposure step or a light ramp, which changes the whole frame
   // at once, is not read as motion everywhere; smoke changes a small part and barely moves it.
   bool gain_compensation = true;
+  // Our choice, 0 = Collins' form: c |I_n - B_n| enters T's update at most rise_max T_n, so that
+  // T rises by at most (1 - a)(rise_max - 1) of itself per frame. In Collins' form T follows 5x
+  // the lag of the background behind a slow brightening and so stays above that lag for good:
+  // on seed 3's smoke14 (a 2-px column at 9.8 km coming up by ~1.5 grey a frame) T went from
+  // 3.4 to 30 grey while |I - B| reached 10 (docs/EVALUATION.md, fifteenth pass).
+  double rise_max = 0.0;
+  // The thin-change test (our choice; 0 = off): besides |I_n - B_n| > T_n, a pixel is foreground
+  // when its change stands out from its row's neighbours, |h_n| > H_n, with h_n = (I_n - B_n)
+  // minus its mean over a box this wide, and H_n its own threshold, updated as T_n is where
+  // stationary from |h_n| with its rise limited to thin_rise_max. A slow change over a wide area
+  // (a cloud shadow leaving the land, haze thinning) cancels in h; a distant plume's column, a
+  // few pixels wide, does not, and the rise limit keeps H from outrunning it.
+  double thin_width_px = 0.0;
+  double thin_rise_max = 2.0;
 };
 
-// Registers the background's tunable numbers (alpha, c, t0, t_min) under those names.
+// Registers the background's tunable numbers (alpha, c, t0, t_min, rise_max, thin_width_px,
+// thin_rise_max) under those names.
 void add_parameters(ParamTable& table, CollinsParams& params);
 
 class CollinsBackground {
@@ -52,7 +69,17 @@ class CollinsBackground {
   CollinsParams params_;
   cv::Mat1f background_, threshold_;
   cv::Mat1b previous_, before_previous_;
-  std::vector<float> ones_;
+  cv::Mat1w thin_threshold_;  // H_n in 1/256 grey, only with the thin-change test
+  std::vector<float> ones_;   // the scale of a row when none is given
+  // Per row, with the thin-change test: h_n; I_n - B_n where background, 0 where not; 1 where
+  // background, 0 where not; the box's sums of the two.
+  std::vector<float> thin_row_, masked_, background_flag_, box_sum_, box_count_;
+
+  template <bool kThin>
+  void apply_rows(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale, float gain,
+                  cv::Mat1b& foreground);
+  void thin_change_row(const std::uint8_t* in, const float* bg, const float* th, const float* scale,
+                       float gain, int cols);
 };
 
 }  // namespace vigil::detect

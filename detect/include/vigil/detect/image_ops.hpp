@@ -17,6 +17,11 @@ struct ColourScratch {
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch);
 
+// The running mean M_n = a M_n-1 + (1 - a) I_n of 8-bit frames, kept in 16 bits in 1/256 of a
+// grey level (half a float plane's memory; within 1/256 grey of the float mean): `mean` is
+// set to I_n on the first frame (empty or of another size), or when weight_new is 1.
+void running_mean_q8(const cv::Mat1b& frame, double weight_new, cv::Mat1w& mean);
+
 // High-frequency energy of one level of the Haar transform (A.1 step 2): the sum of
 // LH^2 + HL^2 + HH^2 over the 2x2 blocks of roi that hold a pixel of mask (roi-sized, may be
 // empty = all). Works on 8-bit or float images.
