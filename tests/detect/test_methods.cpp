@@ -703,7 +703,7 @@ TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens
   // lag, outruns it; the thin-change test (the default) finds it.
   for (const int ramp_frames : {15, 35, 65}) {
     CAPTURE(ramp_frames);
-    CHECK(alarms(7, ramp_frames, false) >= 30);  // of 80 frames
+    CHECK(alarms(9, ramp_frames, false) >= 30);  // of 80 frames
     CHECK(alarms(0, ramp_frames, false) == 0);
   }
   // A broad band brightening as slowly (over 50 or 80 s: a cloud shadow leaving, haze thinning)
@@ -712,7 +712,7 @@ TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens
   // Collins' test alone alarms on it too.)
   for (const int ramp_frames : {50, 80}) {
     CAPTURE(ramp_frames);
-    CHECK(alarms(7, ramp_frames, true) == 0);
+    CHECK(alarms(9, ramp_frames, true) == 0);
     CHECK(alarms(0, ramp_frames, true, 2) >= 40);
   }
 }
