@@ -41,10 +41,12 @@ struct CollinsParams {
   double rise_max = 0.0;
   // The thin-change test (our choice; 0 = off): besides |I_n - B_n| > T_n, a pixel is foreground
   // when its change stands out from its row's neighbours, |h_n| > H_n, with h_n = (I_n - B_n)
-  // minus its mean over a box this wide, and H_n its own threshold, updated as T_n is where
-  // stationary from |h_n| with its rise limited to thin_rise_max. A slow change over a wide area
-  // (a cloud shadow leaving the land, haze thinning) cancels in h; a distant plume's column, a
-  // few pixels wide, does not, and the rise limit keeps H from outrunning it.
+  // minus its mean over a box this wide centred on it (of the box's pixels that are background
+  // to the first test), and H_n its own threshold, updated as T_n is where stationary from |h_n|
+  // with its rise limited to thin_rise_max. Its foreground is learnt slowly (alpha_foreground)
+  // as the first test's is. A slow change over a wide area (a cloud shadow leaving the land,
+  // haze thinning) cancels in h; a distant plume's column, a few pixels wide, does not, and the
+  // rise limit keeps H from outrunning it.
   double thin_width_px = 0.0;
   double thin_rise_max = 2.0;
 };
