@@ -167,7 +167,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // smoke seen against a lake is either rising from the shore, and then its region reaches the
     // land, or drifted there from a fire whose own region carries the alarm; what stays is
     // glitter that raised the alarm while its foot touched the shore. Seeds 1-4, when added:
-    // Method 3 adaptive fa 57 -> 47 frames, no smoke frame lost (docs/EVALUATION.md).
+    // Method 3 adaptive fa 57 -> 47 frames, no smoke frame lost (docs/EVALUATION_HISTORY.md).
     if (track.alarmed && (held_still || on_water_without_risk)) {
       passed = false;
       track.alarmed = false;
