@@ -26,9 +26,8 @@ struct Method3Params {
   // threshold whose rise is limited to 1.25x itself per update cannot outrun the column. Box and
   // limit from the sweep pooled over seeds 1-4, the box 9 px where the tie-break would take 13,
   // which doubles the false alarms (docs/EVALUATION.md); limiting the rise of the first test's
-  // threshold instead
-  // finds as much smoke and raises an alarm in 1 frame of 7 without smoke (cloud shadows leaving
-  // the far land, haze thinning).
+  // threshold instead finds as much smoke and raises an alarm in 1 frame of 7 without smoke
+  // (cloud shadows leaving the far land, haze thinning).
   CollinsParams background{.alpha = 0.95,
                            .alpha_foreground = 0.995,
                            .c = 5.0,
