@@ -1,5 +1,7 @@
 #include "vigil/detect/background.hpp"
 
+#include "vigil/detect/image_ops.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core/hal/intrin.hpp>
@@ -8,11 +10,10 @@ namespace vigil::detect {
 namespace {
 // rise_max 0: no limit on the threshold's rise (Collins' form).
 constexpr float kNoLimit = 1e30f;
-// The thin-change test's threshold is kept in 16 bits, in 1/256 of a grey level (up to 256):
-// half the memory of a float plane, and finer than any update it takes.
-constexpr float kFixedOne = 256.0f;
+// The thin-change test's threshold in 16-bit fixed point (image_ops.hpp), finer than any update
+// it takes.
 std::uint16_t to_fixed(float grey) {
-  return cv::saturate_cast<std::uint16_t>(grey * kFixedOne);
+  return cv::saturate_cast<std::uint16_t>(grey * kGreyFixedOne);
 }
 }  // namespace
 
@@ -176,8 +177,8 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
       for (int k = 0; k < 4; ++k)
         out[k] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[k]));
     };
-    const cv::v_float32x4 v_from_fixed = cv::v_setall_f32(1.0f / kFixedOne),
-                          v_to_fixed = cv::v_setall_f32(kFixedOne);
+    const cv::v_float32x4 v_from_fixed = cv::v_setall_f32(1.0f / kGreyFixedOne),
+                          v_to_fixed = cv::v_setall_f32(kGreyFixedOne);
     for (; u + 16 <= luma.cols; u += 16) {
       cv::v_float32x4 i4[4], p1_4[4], p2_4[4], thin4[4];
       widen(in + u, i4);
@@ -239,7 +240,7 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
       const bool is_fg = diff > t;
       bool any_fg = is_fg;
       if constexpr (kThin) {
-        const float h_abs = std::abs(h[u]), thin_thr = float(thin_th[u]) * (1.0f / kFixedOne);
+        const float h_abs = std::abs(h[u]), thin_thr = float(thin_th[u]) * (1.0f / kGreyFixedOne);
         const bool thin_fg = h_abs > thin_thr * scale[u];
         if (!moving && !thin_fg) thin_th[u] = to_fixed(updated(thin_thr, h_abs, thin_rise));
         any_fg = any_fg || thin_fg;

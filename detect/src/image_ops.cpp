@@ -142,7 +142,7 @@ std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels
 
 void running_mean_q8(const cv::Mat1b& frame, double weight_new, cv::Mat1w& mean) {
   if (mean.size() != frame.size() || !(weight_new < 1)) {
-    frame.convertTo(mean, CV_16U, 256);
+    frame.convertTo(mean, CV_16U, kGreyFixedOne);
     return;
   }
   // M += w (256 I - M), w in 1/32768 (so that the product fits 32 bits), rounded to nearest:
@@ -152,7 +152,7 @@ void running_mean_q8(const cv::Mat1b& frame, double weight_new, cv::Mat1w& mean)
     const std::uint8_t* __restrict in = frame.ptr(v);
     std::uint16_t* __restrict m = mean.ptr<std::uint16_t>(v);
     for (int u = 0; u < frame.cols; ++u) {
-      const std::int32_t step = ((std::int32_t(in[u]) << 8) - std::int32_t(m[u])) * w;
+      const std::int32_t step = ((std::int32_t(in[u]) << kGreyFixedShift) - std::int32_t(m[u])) * w;
       m[u] = std::uint16_t(std::int32_t(m[u]) + ((step + 16384) >> 15));
     }
   }

@@ -204,7 +204,7 @@ class Method3 final : public MethodBase {
     }
     // The running mean in 1/256 grey, handed on rounded to grey levels as the frames are.
     running_mean_q8(in.luma, 1 - p_.input_alpha, luma_mean_);
-    luma_mean_.convertTo(slow_luma_, CV_8U, 1.0 / 256);
+    luma_mean_.convertTo(slow_luma_, CV_8U, 1.0 / kGreyFixedOne);
     background_.apply(slow_luma_, threshold_scale(), foreground_);
     return candidates_from(foreground_, int(p_.min_pixels), int(p_.merge_gap_px),
                            components_scratch_);

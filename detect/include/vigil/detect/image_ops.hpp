@@ -17,6 +17,11 @@ struct ColourScratch {
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch);
 
+// Grey levels in 16-bit fixed point, 1/256 of a grey level per unit (up to 256 grey): Method 3's
+// running mean and the thin-change test's threshold are kept so, at half a float plane's memory.
+inline constexpr int kGreyFixedShift = 8;
+inline constexpr float kGreyFixedOne = float(1 << kGreyFixedShift);
+
 // The running mean M_n = a M_n-1 + (1 - a) I_n of 8-bit frames, kept in 16 bits in 1/256 of a
 // grey level (half a float plane's memory; within 1/256 grey of the float mean): `mean` is
 // set to I_n on the first frame (empty or of another size), or when weight_new is 1.
