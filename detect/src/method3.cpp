@@ -232,7 +232,7 @@ class Method3 final : public MethodBase {
   }
 
   bool dynamics(const Track& track) const {
-    const auto& h = track.history;  // this frame's observation is recorded after judging
+    const auto& h = track.history;  // this frame's observation is the newest
     const std::size_t steps = std::size_t(p_.dynamics_steps);
     if (h.size() < steps || frozen(track) || (p_.reject_returns > 0 && track.returned(steps)))
       return false;

@@ -111,6 +111,19 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     const bool measured = measure_region(maps_, r);
     if (r.ground_px && (!track.lowest_ground_px || r.ground_px->y > track.lowest_ground_px->y))
       track.lowest_ground_px = r.ground_px;
+    // Pooled over seeds 1-4, when the foot and the source were added: Method 3 adaptive cd
+    // +0.018, Method 1 +0.003, no added false alarm (docs/EVALUATION.md).
+    const double growth_coverage_m2 =
+        measured ? growth_coverage(maps_, r, track.lowest_ground_px) : INFINITY;
+    double centroid_y = 0;
+    for (int y = 0; y < r.mask.rows; ++y)
+      centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
+    // This frame's observation is recorded before the method judges it, so that its tests over
+    // time read the region as it is now (our choice; until the sixteenth pass they read the
+    // last frame's as the newest, which delayed every alarm by a frame). The rules below compare
+    // with observations at least growth_window_s > 0 old, never this one.
+    track.record(
+        {t_s, r.pixel_count, growth_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
     const Candidate view{r.bbox, r.mask, r.pixel_count};
     const Verdict verdict = judge(view, track, in);
     r.stages_passed = verdict.stages;
@@ -122,10 +135,6 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       r.stages_passed |= ok ? stage::min_area : 0;
       rules &= ok;
     }
-    // Pooled over seeds 1-4, when the foot and the source were added: Method 3 adaptive cd
-    // +0.018, Method 1 +0.003, no added false alarm (docs/EVALUATION.md).
-    const double growth_coverage_m2 =
-        measured ? growth_coverage(maps_, r, track.lowest_ground_px) : INFINITY;
     if (on.growth) {
       const Observation* before = track.before(t_s, params.growth_window_s);
       const AreaPair areas = before
@@ -144,11 +153,6 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       rules &= ok;
       on_water_without_risk = !ok && measured && r.water_pixel_count == r.pixel_count;
     }
-    double centroid_y = 0;
-    for (int y = 0; y < r.mask.rows; ++y)
-      centroid_y += double(cv::countNonZero(r.mask.row(y))) * (r.bbox.y + y);
-    track.record(
-        {t_s, r.pixel_count, growth_coverage_m2, centroid_y / std::max(r.pixel_count, 1), r.bbox});
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
     // is raised; once raised, the method's per-frame clues keep it, but for the two releases
     // below. Our choice: the rules measure the segmented foreground, which shrinks as the

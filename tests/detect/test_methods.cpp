@@ -244,24 +244,34 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
 TEST_CASE("Method 3: a plume growing in place in every step is alarmed before its track is 8 s old",
           "[detect][m3]") {
   const cv::Mat bg = vigil::test::textured_background(kSize);
+  int first_seen = -1;  // the first frame with a region on the plume, alarm or not
   const auto first_alarm = [&](double young_span_s) {
     auto d = standard_with(Method::m3, {{"young_span_s", young_span_s}});
+    first_seen = -1;
     for (int k = 0; k < 40; ++k) {
       cv::Mat frame = bg;
       const int radius = 8 + std::max(k - 10, 0);  // 1 px a second, upwards from row 160
       if (k >= 10)
         frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-        if (r.alarm && r.bbox.contains(kSource)) return k;
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions) {
+        if (!r.bbox.contains(kSource)) continue;
+        if (first_seen < 0) first_seen = k;
+        if (r.alarm) return k;
+      }
     }
     return -1;
   };
-  const int young = first_alarm(3), without = first_alarm(0);
-  CAPTURE(young, without);
+  const int without = first_alarm(0);
+  const int young = first_alarm(3), young_seen = first_seen;
+  CAPTURE(young, young_seen, without);
   REQUIRE(young >= 10);
+  REQUIRE(young_seen >= 10);
   REQUIRE(without >= 10);
-  // 4 observations and 2 confirming frames with the young span; 8 s and 2 frames without.
-  CHECK(young <= 10 + 5);
+  // With the young span the dynamics pass on the track's 4th observation, this frame's
+  // included, and the 2nd confirming frame raises the alarm on the 5th: 4 frames after the
+  // region is first seen (5 when the dynamics read only the frames before this one).
+  CHECK(young - young_seen == 4);
+  // Without it the track must be 8 s old first.
   CHECK(without >= 10 + 9);
   // The cost: a lasting change's edge that grows in place in every step for 6 s, top rising,
   // passes as one too, and the standard variant keeps the alarm once the patch holds still.
