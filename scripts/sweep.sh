@@ -92,6 +92,10 @@ if sweeps m3; then
   for r in 1.1 1.25 1.5 2; do run m3 thin_width_px=7 "thin_rise_max=$r"; done
   for w in 9 11 13; do run m3 "thin_width_px=$w" thin_rise_max=1.25; done
   for r in 2 2.5; do COMPARE=1 run m3 thin_width_px=0 "rise_max=$r"; done
+  # The surround test (sixteenth pass), a grid of its own: off, then the share of the region's
+  # lift that the ring around it may change by.
+  export LABEL="m3 surround"
+  for r in 0 0.1 0.15 0.2 0.3 0.5; do run m3 "surround_lift_ratio_max=$r"; done
   unset LABEL
 fi
 

@@ -51,6 +51,19 @@ double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::R
   return cv::mean(now - background(roi), mask)[0];
 }
 
+double mean_change_around(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect box,
+                          int inner_px, int outer_px) {
+  const cv::Rect image(0, 0, frame.cols, frame.rows);
+  const cv::Rect outer = grown_by(box, outer_px) & image;
+  const cv::Rect inner = grown_by(box, inner_px) & image;
+  cv::Mat1b ring(outer.size(), std::uint8_t(255));
+  ring(inner - outer.tl()).setTo(0);
+  if (cv::countNonZero(ring) == 0) return 0;
+  cv::Mat1f now;
+  frame(outer).convertTo(now, CV_32F);
+  return cv::mean(now - background(outer), ring)[0];
+}
+
 double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
   roi &= cv::Rect(0, 0, image.cols, image.rows);
   CV_Assert(mask.empty() || mask.size() == roi.size());

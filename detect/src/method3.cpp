@@ -18,6 +18,10 @@ namespace {
 
 enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 
+// The ring the surround test reads (Method3Params::surround_lift_ratio_max), in pixels out from
+// a region's box: past the blur of its edge, and within a plume's width at 10 km (our choice).
+constexpr int kSurroundInnerPx = 2, kSurroundOuterPx = 8;
+
 struct Method3Params {
   // A.3: the slow background. With it the thin-change test (our choice, CollinsParams): a far
   // plume in calm air is a column of a few pixels that comes up through the haze by a grey level
@@ -115,14 +119,27 @@ struct Method3Params {
   // Sky regions are exempt: grey smoke against bright sky can be darker than the sky. Pooled
   // over four suite seeds: fa 0.042 -> 0.021 standard, 0.031 -> 0.011 adaptive, cd unchanged.
   double lift_min_grey = 0;
+  // A plume is a local change: the ring around its box (kSurroundInnerPx to kSurroundOuterPx
+  // out) must change by less than this share of the region's own lift, if it changes the same
+  // way (our choice; 0 = off). Haze thickening along a valley, or the light of a passing cloud,
+  // lightens (darkens) the land around the region as well: the region is only where the change
+  // first beats the threshold, over darker ground. This is the "light switch" and "time of
+  // day" problem of background maintenance (Toyama et al. 1999, Wallflower). It gates the
+  // raising of an alarm, as the dynamics do, not its keeping: a raised plume's faint edges fill
+  // the ring as it spreads. Chosen by the sweep (docs/EVALUATION.md): 0.1, 0.15 and 0.2 tie,
+  // and we keep the middle. Pooled over seeds 1-4, at 2 confirming frames, the false-alarm
+  // frames of the standard variant fall from 50 to 11 and those of the adaptive one from 61 to
+  // 16, not one smoke frame lost; at 1 frame the standard variant's fall from 164 to 39.
+  double surround_lift_ratio_max = 0.15;
   // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
   // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
   // sky ends after this many pixels down a column that are neither.
   double sky_blue_margin = 8, cloud_brightness_min = 170, cloud_spread_max = 30;
   double sky_end_px = 3, segmentation_period_s = 60;
-  // Consecutive passing frames that raise the alarm: 2, chosen by the sweep (docs/EVALUATION.md;
-  // pooled over seeds 1-4, 1 raises four times the false alarms and 3 loses cd).
-  double confirm_frames = 2;
+  // Consecutive passing frames that raise the alarm: 1, chosen by the sweep (docs/EVALUATION.md;
+  // pooled over seeds 1-4). Until the sixteenth pass 2: one frame then quadrupled the false
+  // alarms, most of them haze and light changes that the surround test now rejects.
+  double confirm_frames = 1;
 
   ParamTable table() {
     ParamTable t;
@@ -143,6 +160,7 @@ struct Method3Params {
     t.add("frozen_steps", &frozen_steps);
     t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);
+    t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -231,11 +249,16 @@ class Method3 final : public MethodBase {
     return p_.frozen_steps >= 2 && track.still_run().observations >= p_.frozen_steps;
   }
 
+  // A stuck background patch: its outline froze, or came back to an earlier one.
+  bool stuck(const Track& track) const {
+    return frozen(track) ||
+           (p_.reject_returns > 0 && track.returned(std::size_t(p_.dynamics_steps)));
+  }
+
   bool dynamics(const Track& track) const {
     const auto& h = track.history;  // this frame's observation is the newest
     const std::size_t steps = std::size_t(p_.dynamics_steps);
-    if (h.size() < steps || frozen(track) || (p_.reject_returns > 0 && track.returned(steps)))
-      return false;
+    if (h.size() < steps || stuck(track)) return false;
     int growing = 0, grown = 0;  // steps not shrinking below the tolerance; steps adding pixels
     for (std::size_t k = h.size() - steps + 1; k < h.size(); ++k) {
       growing += h[k].pixel_count >= p_.shrink_tolerance * h[k - 1].pixel_count;
@@ -257,6 +280,16 @@ class Method3 final : public MethodBase {
            now.bottom_y() <= span->bottom_y() + p_.bottom_sink_px &&
            (now.bbox & span->bbox).area() >=
                p_.stay_fraction_min * std::min(now.bbox.area(), span->bbox.area());
+  }
+
+  // Whether the ring around box changed the way the region did (lift_grey), by at least
+  // surround_lift_ratio_max of it.
+  bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
+    if (p_.surround_lift_ratio_max <= 0) return false;
+    const double around_grey = mean_change_around(slow_luma_, background_.background(), box,
+                                                  kSurroundInnerPx, kSurroundOuterPx);
+    return lift_grey * around_grey > 0 &&
+           std::abs(around_grey) >= p_.surround_lift_ratio_max * std::abs(lift_grey);
   }
 
   // Majority context of the region's pixels.
@@ -291,8 +324,8 @@ class Method3 final : public MethodBase {
     const bool dynamic = dynamics(track);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water.
-    const bool lifts = where == kSky || mean_lift_grey(slow_luma_, background_.background(), c.bbox,
-                                                       c.mask) > p_.lift_min_grey;
+    const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
+    const bool lifts = where == kSky || lift_grey > p_.lift_min_grey;
     const bool context_ok =
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
@@ -307,7 +340,8 @@ class Method3 final : public MethodBase {
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
     // (docs/EVALUATION_HISTORY.md).
     v.keep = colour && texture && context_ok && c.bbox.height >= p_.min_height_px;
-    v.pass = *v.keep && dynamic;
+    v.pass = *v.keep && dynamic && !changes_with_surroundings(c.bbox, lift_grey);
+    v.withdraw = track.alarm_frames == 1 && stuck(track);
     return v;
   }
 

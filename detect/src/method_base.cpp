@@ -172,7 +172,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // land, or drifted there from a fire whose own region carries the alarm; what stays is
     // glitter that raised the alarm while its foot touched the shore. Seeds 1-4, when added:
     // Method 3 adaptive fa 57 -> 47 frames, no smoke frame lost (docs/EVALUATION_HISTORY.md).
-    if (track.alarmed && (held_still || on_water_without_risk)) {
+    if (track.alarmed && (held_still || on_water_without_risk || verdict.withdraw)) {
       passed = false;
       track.alarmed = false;
     }
@@ -183,6 +183,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       r.stages_passed |= stage::confirmed;
       track.alarmed = true;
     }
+    track.alarm_frames = track.alarmed ? track.alarm_frames + 1 : 0;
     // A raised alarm stays while the track is seen and has not failed kReleaseFrames times in a
     // row, in both variants alike: clues flicker frame to frame on a plume that is still there.
     r.alarm = track.alarmed;

@@ -30,6 +30,9 @@ struct Verdict {
   // ... and keep a raised one: the per-frame clues only, without the tests over time, which
   // verify a young plume before the alarm (empty: as pass).
   std::optional<bool> keep;
+  // ... or withdraw it at once: on the frame after it was raised the region shows what would
+  // have kept it from being raised (Method 3: it froze or returned to an earlier outline).
+  bool withdraw = false;
   double score = 0;
 };
 

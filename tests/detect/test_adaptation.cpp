@@ -351,6 +351,21 @@ TEST_CASE("chroma saturation falls under grey smoke, convexity tells a disc from
   CHECK(convex_lines(ring) < 7);
 }
 
+TEST_CASE("the change around a box is read on the ring between its two margins", "[detect]") {
+  const cv::Mat1f background(60, 80, 100.0f);
+  cv::Mat1b frame(60, 80, std::uint8_t(100));
+  const cv::Rect box(30, 20, 10, 10);
+  frame(grown_by(box, 8)).setTo(130);  // the ring: +30
+  frame(grown_by(box, 2)).setTo(160);  // the box and its inner margin: +60, not read
+  CHECK(mean_change_around(frame, background, box, 2, 8) == Approx(30.0));
+  // Clipped to the image: a box in the corner reads what lies inside the frame.
+  cv::Mat1b corner(60, 80, std::uint8_t(100));
+  corner(cv::Rect(0, 0, 20, 20)).setTo(90);
+  CHECK(mean_change_around(corner, background, {0, 0, 6, 6}, 2, 8) == Approx(-10.0));
+  // Nothing around a box that fills the frame.
+  CHECK(mean_change_around(frame, background, {0, 0, 80, 60}, 2, 8) == 0.0);
+}
+
 TEST_CASE("candidates: components merge across small gaps, specks are dropped", "[detect]") {
   cv::Mat1b fg(50, 50, std::uint8_t(0));
   fg(cv::Rect(5, 5, 4, 4)).setTo(255);

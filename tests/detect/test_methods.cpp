@@ -246,7 +246,7 @@ TEST_CASE("Method 3: a plume growing in place in every step is alarmed before it
   const cv::Mat bg = vigil::test::textured_background(kSize);
   int first_seen = -1;  // the first frame with a region on the plume, alarm or not
   const auto first_alarm = [&](double young_span_s) {
-    auto d = standard_with(Method::m3, {{"young_span_s", young_span_s}});
+    auto d = standard_with(Method::m3, {{"young_span_s", young_span_s}, {"confirm_frames", 2}});
     first_seen = -1;
     for (int k = 0; k < 40; ++k) {
       cv::Mat frame = bg;
@@ -297,24 +297,28 @@ TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow doe
   }
 }
 
-TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, is no alarm",
+TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, loses its alarm at once",
           "[detect][m3]") {
-  // still_patch_frame: smoke never holds still to the pixel.
+  // still_patch_frame: smoke never holds still to the pixel. The patch passes the dynamics on
+  // the frame its 8 s are up, one frame before its outline has held for 3 observations; the
+  // alarm raised there (1 confirming frame) is withdrawn on the next (Verdict::withdraw).
   const auto run_patch = [](double frozen_steps) {
     return method3_patch_alarms(still_patch_frame, "frozen_steps", frozen_steps);
   };
-  CHECK(run_patch(3) == 0);
-  CHECK(run_patch(0) > 0);  // the rule off: the same patch passes the dynamics once grown
+  CHECK(run_patch(3) == 1);
+  CHECK(run_patch(0) > 10);  // the rule off: the per-frame clues keep the alarm
 }
 
-TEST_CASE("Method 3: a patch that flips between two outlines is no alarm", "[detect][m3]") {
+TEST_CASE("Method 3: a patch that flips between two outlines loses its alarm at once",
+          "[detect][m3]") {
   // Read as growth every third frame, it passes the dynamics unless a return to an outline seen
-  // in the last steps fails them (Track::returned).
+  // in the last steps fails them (Track::returned), and is withdrawn when it returns on the
+  // frame after its alarm was raised.
   const auto run_patch = [](double reject_returns) {
     return method3_patch_alarms(flipping_patch_frame, "reject_returns", reject_returns);
   };
-  CHECK(run_patch(1) == 0);
-  CHECK(run_patch(0) > 0);  // the rule off: the flips pass the dynamics, frozen rule or not
+  CHECK(run_patch(1) == 1);
+  CHECK(run_patch(0) > 10);  // the rule off: the flips pass the dynamics, frozen rule or not
 }
 
 TEST_CASE("adaptive variants: a region that holds still longer than smoke can loses its alarm",
@@ -725,4 +729,55 @@ TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens
     CHECK(alarms(9, ramp_frames, true) == 0);
     CHECK(alarms(0, ramp_frames, true, 2) >= 40);
   }
+}
+
+namespace {
+// Haze thickening by haze_per_frame of opacity a frame from t = 10 s over a wide band of the
+// land, which holds a dark patch (a wood, a shadowed slope) of `dark` grey levels at its
+// centre: the haze lightens the patch more than the brighter land around it, so the patch's
+// centre is the first to beat the threshold and its region grows as the haze thickens.
+cv::Mat haze_over_dark_patch_frame(const cv::Mat& bg, int k, float haze_per_frame, float dark) {
+  const float opacity = std::min(0.6f, haze_per_frame * std::max(k - 10, 0));
+  cv::Mat1f haze(bg.size(), 0.0f);
+  haze(cv::Rect(40, 100, 240, 80)).setTo(opacity);
+  cv::GaussianBlur(haze, haze, cv::Size(0, 0), 10.0);
+  const cv::Vec3f white(225, 215, 205);
+  const cv::Point2f centre(kSource.x, kBaseRow - 10);
+  const float sigma_px = 10;
+  cv::Mat frame = bg.clone();
+  for (int v = 0; v < bg.rows; ++v)
+    for (int u = 0; u < bg.cols; ++u) {
+      const float r2 = (u - centre.x) * (u - centre.x) + (v - centre.y) * (v - centre.y);
+      const float shade = dark * std::exp(-r2 / (2 * sigma_px * sigma_px));
+      const float a = haze(v, u);
+      auto& p = frame.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c)
+        p[c] = cv::saturate_cast<uchar>((1 - a) * (p[c] - shade) + a * white[c]);
+    }
+  return vigil::test::with_noise(frame, k);
+}
+}  // namespace
+
+TEST_CASE("Method 3: a dark patch that haze lightens with the land around it is no alarm",
+          "[detect][m3]") {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const auto alarms = [&](const std::map<std::string, double>& overrides, float dark) {
+    auto d = standard_with(Method::m3, overrides);
+    int n = 0;
+    for (int k = 0; k < 60; ++k)
+      for (const auto& r : d->process(haze_over_dark_patch_frame(bg, k, 0.01f, dark), k).regions)
+        n += r.alarm;
+    return n;
+  };
+  for (const float dark : {40.0f, 80.0f}) {
+    CAPTURE(dark);
+    // The patch's region grows in place, its top rising, lighter than what was there: without
+    // the surround test it passes every other clue of Method 3.
+    CHECK(alarms({{"surround_lift_ratio_max", 0}}, dark) > 0);
+    // With it (the default) the patch is no alarm ...
+    CHECK(alarms({}, dark) == 0);
+  }
+  // ... and a plume on land still is.
+  auto d = make(Method::m3, Variant::standard);
+  CHECK(run(*d, 40, 0.65).alarm_on_plume);
 }

@@ -39,6 +39,11 @@ int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask);
 double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
                       const cv::Mat1b& mask);
 
+// The mean of frame - background over the ring between box grown by inner_px and by outer_px,
+// clipped to the image, grey levels (0 when the ring is empty).
+double mean_change_around(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect box,
+                          int inner_px, int outer_px);
+
 // Calls at(x, y) with each column x of a 0/255 mask that holds a pixel and the row y of its
 // lowest one: a region's foot, where smoke rises from the ground (the FRI rule, Method 3's
 // silhouette). Stops early when at() returns true; returns whether one did.

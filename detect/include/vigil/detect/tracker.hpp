@@ -34,6 +34,9 @@ struct Track {
   int passes = 0;  // consecutive frames in which the region passed every test
   int fails = 0;   // consecutive frames in which it did not
   bool alarmed = false;
+  // Frames in which the raised alarm has stood, this one excluded: 1 on the frame after it was
+  // raised, 0 while there is none.
+  int alarm_frames = 0;
   std::deque<Observation> history;  // oldest first, at most kHistory
   // The lowest of its regions' own ground points so far (placement.hpp).
   std::optional<cv::Point> lowest_ground_px;
