@@ -172,6 +172,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // land, or drifted there from a fire whose own region carries the alarm; what stays is
     // glitter that raised the alarm while its foot touched the shore. Seeds 1-4, when added:
     // Method 3 adaptive fa 57 -> 47 frames, no smoke frame lost (docs/EVALUATION_HISTORY.md).
+    // And the method's own withdrawal, in both variants (Verdict::withdraw).
     if (track.alarmed && (held_still || on_water_without_risk || verdict.withdraw)) {
       passed = false;
       track.alarmed = false;
