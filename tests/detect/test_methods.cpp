@@ -672,6 +672,21 @@ TEST_CASE("Method 3's running mean of the frames finds a faint plume the raw fra
 
 namespace {
 
+// bg with each pixel's grey levels lowered by shade (empty: none), then blended toward a bluish
+// white with weight alpha: haze, a thin plume or cloud light over the scene.
+cv::Mat whitened(const cv::Mat& bg, const cv::Mat1f& alpha, const cv::Mat1f& shade = {}) {
+  cv::Mat frame = bg.clone();
+  const cv::Vec3f white(225, 215, 205);
+  for (int v = 0; v < bg.rows; ++v)
+    for (int u = 0; u < bg.cols; ++u) {
+      const float a = alpha(v, u), dark = shade.empty() ? 0.0f : shade(v, u);
+      auto& p = frame.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c)
+        p[c] = cv::saturate_cast<uchar>((1 - a) * (p[c] - dark) + a * white[c]);
+    }
+  return frame;
+}
+
 // Far land through haze, and over it from frame 10 on a calm distant plume's column: 2 px wide,
 // growing upwards from row kBaseRow by 1 px every 2 s from 6 px, its opacity coming up over
 // `ramp_frames` frames to 0.4 of a bluish white. With `broad`, a soft-edged 150 x 24-px band
@@ -687,17 +702,7 @@ cv::Mat slow_brightening_frame(const cv::Mat& bg, int k, int ramp_frames, bool b
     for (int h = 0; h < 20; ++h)  // thinning upwards: as it thickens, its visible top rises
       alpha(cv::Rect(kSource.x, kBaseRow - 1 - h, 2, 1)).setTo(opacity * (1 - h / 20.0f));
   }
-  cv::Mat frame = bg.clone();
-  const cv::Vec3f white(225, 215, 205);
-  for (int v = 0; v < bg.rows; ++v)
-    for (int u = 0; u < bg.cols; ++u) {
-      const float a = alpha(v, u);
-      if (a <= 0) continue;
-      auto& p = frame.at<cv::Vec3b>(v, u);
-      for (int c = 0; c < 3; ++c)
-        p[c] = cv::saturate_cast<uchar>((1 - a) * p[c] + a * white[c]);
-    }
-  return vigil::test::with_noise(frame, k);
+  return vigil::test::with_noise(whitened(bg, alpha), k);
 }
 
 }  // namespace
@@ -741,20 +746,15 @@ cv::Mat haze_over_dark_patch_frame(const cv::Mat& bg, int k, float haze_per_fram
   cv::Mat1f haze(bg.size(), 0.0f);
   haze(cv::Rect(40, 100, 240, 80)).setTo(opacity);
   cv::GaussianBlur(haze, haze, cv::Size(0, 0), 10.0);
-  const cv::Vec3f white(225, 215, 205);
   const cv::Point2f centre(kSource.x, kBaseRow - 10);
   const float sigma_px = 10;
-  cv::Mat frame = bg.clone();
+  cv::Mat1f shade(bg.size());
   for (int v = 0; v < bg.rows; ++v)
     for (int u = 0; u < bg.cols; ++u) {
       const float r2 = (u - centre.x) * (u - centre.x) + (v - centre.y) * (v - centre.y);
-      const float shade = dark * std::exp(-r2 / (2 * sigma_px * sigma_px));
-      const float a = haze(v, u);
-      auto& p = frame.at<cv::Vec3b>(v, u);
-      for (int c = 0; c < 3; ++c)
-        p[c] = cv::saturate_cast<uchar>((1 - a) * (p[c] - shade) + a * white[c]);
+      shade(v, u) = dark * std::exp(-r2 / (2 * sigma_px * sigma_px));
     }
-  return vigil::test::with_noise(frame, k);
+  return vigil::test::with_noise(whitened(bg, haze, shade), k);
 }
 }  // namespace
 
