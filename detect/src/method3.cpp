@@ -131,6 +131,16 @@ struct Method3Params {
   // frames of the standard variant fall from 50 to 11 and those of the adaptive one from 61 to
   // 16, not one smoke frame lost; at 1 frame the standard variant's fall from 164 to 39.
   double surround_lift_ratio_max = 0.15;
+  // A plume fills what it grows into: an alarm is not raised while the share of its box that
+  // the region fills is below this fraction of what it was dynamics_steps - 1 observations
+  // back. Glitter on a lake is a speck of a pixel or two that bursts into a scatter of
+  // sparkles over a box many times its size, and so passes the growth and rise tests at once
+  // (our choice; 0 = off). Seeds 1-4, at the alarms raised: those in smoke sequences kept at
+  // least 0.44 of their fill, the glitter of seed 1's clear22 and seed 2's clear19 0.17-0.31.
+  // With it the adaptive variant's false-alarm frames fall from 36 to 27 there and from 14 to
+  // 13 on the held-out seeds 5-8, not one smoke frame lost; the standard variant's, whose
+  // context does not tell water from land, are unchanged (docs/EVALUATION.md).
+  double scatter_fill_ratio_min = 0.35;
   // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
   // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
   // sky ends after this many pixels down a column that are neither.
@@ -161,6 +171,7 @@ struct Method3Params {
     t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
+    t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -282,6 +293,15 @@ class Method3 final : public MethodBase {
                p_.stay_fraction_min * std::min(now.bbox.area(), span->bbox.area());
   }
 
+  // Whether the region's fill of its box fell below scatter_fill_ratio_min of what it was at
+  // the start of the dynamics' span (a burst of sparkles).
+  bool scattered(const Track& track) const {
+    const auto& h = track.history;
+    const std::size_t steps = std::size_t(p_.dynamics_steps);
+    if (p_.scatter_fill_ratio_min <= 0 || h.size() < steps) return false;
+    return h.back().fill() < p_.scatter_fill_ratio_min * h[h.size() - steps].fill();
+  }
+
   // Whether the ring around box changed the way the region did (lift_grey), by at least
   // surround_lift_ratio_max of it.
   bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
@@ -340,7 +360,8 @@ class Method3 final : public MethodBase {
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
     // (docs/EVALUATION_HISTORY.md).
     v.keep = colour && texture && context_ok && c.bbox.height >= p_.min_height_px;
-    v.pass = *v.keep && dynamic && !changes_with_surroundings(c.bbox, lift_grey);
+    v.pass =
+        *v.keep && dynamic && !scattered(track) && !changes_with_surroundings(c.bbox, lift_grey);
     v.withdraw = track.alarm_frames == 1 && stuck(track);
     return v;
   }

@@ -781,3 +781,46 @@ TEST_CASE("Method 3: a dark patch that haze lightens with the land around it is 
   auto d = make(Method::m3, Variant::standard);
   CHECK(run(*d, 40, 0.65).alarm_on_plume);
 }
+
+namespace {
+
+// Glitter on a lake (seed 1's clear22): a speck of 3 x 2 px from frame 10 that, from frame 22
+// to 24, bursts into sparkles scattered over a box of 11 x 11 px standing on the speck's row, a
+// new three of nine places each frame. The water is flat, so the sparkles pass the texture clue
+// as the lake's do.
+constexpr int kBurstFirstFrame = 22, kBurstLastFrame = 24;
+cv::Mat glitter_frame(int k) {
+  cv::Mat frame(kSize, CV_8UC3, cv::Scalar(95, 110, 105));
+  const cv::Scalar sparkle(215, 215, 215);
+  if (k >= 10) frame(cv::Rect(155, kBaseRow - 2, 3, 2)).setTo(sparkle);
+  if (k >= kBurstFirstFrame && k <= kBurstLastFrame)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if ((i + 2 * j + k) % 3 == 0)
+          frame(cv::Rect(151 + 5 * i, kBaseRow - 12 + 5 * j, 1, 1)).setTo(sparkle);
+  return frame;
+}
+
+}  // namespace
+
+TEST_CASE("Method 3: a speck that bursts into scattered sparkles raises no alarm while it bursts",
+          "[detect][m3]") {
+  // The burst grows the region's pixels and raises its top over the 8-s span, in place: it
+  // passes the dynamics on its first frame. Its pixels fill a fifth of its box, where the
+  // speck filled four fifths of its own, and the scatter rule keeps it from raising the alarm
+  // while the speck is at the start of the dynamics' span (3 frames). After the burst the
+  // running mean still shows the sparkles' fading trace, whose span starts in the burst: the
+  // rule no longer holds it (on seed 1's clear22 the rule leaves 1 false-alarm frame of 4).
+  const auto first_alarm = [](double scatter_fill_ratio_min) {
+    auto d = standard_with(Method::m3, {{"scatter_fill_ratio_min", scatter_fill_ratio_min}});
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(glitter_frame(k), k).regions)
+        if (r.alarm) return k;
+    return -1;
+  };
+  CHECK(first_alarm(0) == kBurstFirstFrame);  // the rule off
+  CHECK(first_alarm(0.35) == kBurstLastFrame + 1);
+  // A plume still raises the alarm with the rule (the default).
+  auto d = make(Method::m3, Variant::standard);
+  CHECK(run(*d, 40, 0.5).alarm_on_plume);
+}

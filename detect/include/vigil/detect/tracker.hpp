@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -20,6 +21,8 @@ struct Observation {
   double centroid_y = 0;
   cv::Rect bbox;
   int top_y() const { return bbox.y; }
+  // The share of its box the region's pixels fill.
+  double fill() const { return double(pixel_count) / std::max(bbox.area(), 1); }
   int bottom_y() const { return bbox.y + bbox.height - 1; }  // the region's lowest row
   // The same outline to the pixel: box and pixel count (what still_run and returned compare).
   bool same_outline(const Observation& o) const {
