@@ -96,6 +96,10 @@ if sweeps m3; then
   # lift that the ring around it may change by.
   export LABEL="m3 surround"
   for r in 0 0.1 0.15 0.2 0.3 0.5; do run m3 "surround_lift_ratio_max=$r"; done
+  # The scatter rule (seventeenth pass): off, then the share of its earlier fill that a region
+  # must keep to raise the alarm.
+  export LABEL="m3 scatter"
+  for r in 0 0.25 0.35 0.45; do run m3 "scatter_fill_ratio_min=$r"; done
   unset LABEL
 fi
 
