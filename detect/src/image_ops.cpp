@@ -64,6 +64,34 @@ double mean_change_around(const cv::Mat1b& frame, const cv::Mat1f& background, c
   return cv::mean(now - background(outer), ring)[0];
 }
 
+double shift_explained_share(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
+                             const cv::Mat1b& mask) {
+  double gxx = 0, gxy = 0, gyy = 0, gxd = 0, gyd = 0, dd = 0;
+  const int last_x = background.cols - 1, last_y = background.rows - 1;
+  for (int y = 0; y < roi.height; ++y)
+    for (int x = 0; x < roi.width; ++x) {
+      if (!mask(y, x)) continue;
+      const int u = roi.x + x, v = roi.y + y;
+      // Central differences, one-sided at the image's border.
+      const double gx =
+          (background(v, std::min(u + 1, last_x)) - background(v, std::max(u - 1, 0))) / 2.0;
+      const double gy =
+          (background(std::min(v + 1, last_y), u) - background(std::max(v - 1, 0), u)) / 2.0;
+      const double d = frame(v, u) - background(v, u);
+      gxx += gx * gx;
+      gxy += gx * gy;
+      gyy += gy * gy;
+      gxd += gx * d;
+      gyd += gy * d;
+      dd += d * d;
+    }
+  const double det = gxx * gyy - gxy * gxy;
+  if (!(dd > 0) || !(det > 1e-9 * (gxx + gyy) * (gxx + gyy)) || det <= 0) return 0;
+  // The fitted coefficients a, b of d ~ a gx + b gy, and the part of sum d^2 they explain.
+  const double a = (gyy * gxd - gxy * gyd) / det, b = (gxx * gyd - gxy * gxd) / det;
+  return std::clamp((a * gxd + b * gyd) / dd, 0.0, 1.0);
+}
+
 double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
   roi &= cv::Rect(0, 0, image.cols, image.rows);
   CV_Assert(mask.empty() || mask.size() == roi.size());

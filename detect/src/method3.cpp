@@ -21,6 +21,8 @@ enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 // The ring the surround test reads (Method3Params::surround_lift_ratio_max), in pixels out from
 // a region's box: past the blur of its edge, and within a plume's width at 10 km (our choice).
 constexpr int kSurroundInnerPx = 2, kSurroundOuterPx = 8;
+// The margin around a region over which the shift test fits its change, px.
+constexpr int kShiftMarginPx = 2;
 
 struct Method3Params {
   // A.3: the slow background. With it the thin-change test (our choice, CollinsParams): a far
@@ -141,6 +143,17 @@ struct Method3Params {
   // 13 on the held-out seeds 5-8, not one smoke frame lost; the standard variant's, whose
   // context does not tell water from land, are unchanged (docs/EVALUATION.md).
   double scatter_fill_ratio_min = 0.35;
+  // A plume is a new layer, not the background moved: an alarm is not raised on a region
+  // whose change over it and kShiftMarginPx around it a small shift of the background explains
+  // to this share or more (shift_explained_share: the least-squares fit of I - B to the
+  // background's gradients, as Lucas-Kanade linearises a motion). The stabiliser takes the
+  // mast's shake out of the frame as a whole; what it leaves at strong edges, a ridge line
+  // against the sky, is a band that grows and rises in place and passes every other clue (seed
+  // 3's clear18). It is the displacement test of Elgammal, Harwood and Davis (ECCV 2000), which
+  // suppresses foreground that matches the background a pixel or two away, read over a region
+  // instead of per pixel. Seeds 1-4, at the alarms raised: those in smoke sequences had a
+  // share of at most 0.62 (median 0.09), the ridge bands 0.69-0.87 (our choice, 0 = off).
+  double shift_share_max = 0.7;
   // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
   // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
   // sky ends after this many pixels down a column that are neither.
@@ -172,6 +185,7 @@ struct Method3Params {
     t.add("lift_min", &lift_min_grey);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
+    t.add("shift_share_max", &shift_share_max);
     t.add("confirm_frames", &confirm_frames);
     return t;
   }
@@ -302,6 +316,18 @@ class Method3 final : public MethodBase {
     return h.back().fill() < p_.scatter_fill_ratio_min * h[h.size() - steps].fill();
   }
 
+  // Whether a small shift of the background explains the region's change.
+  bool shifted_background(const Candidate& c) const {
+    if (p_.shift_share_max <= 0) return false;
+    const cv::Rect image(0, 0, slow_luma_.cols, slow_luma_.rows);
+    const cv::Rect box = grown_by(c.bbox, kShiftMarginPx) & image;
+    cv::Mat1b support(box.size(), std::uint8_t(0));
+    c.mask.copyTo(support(c.bbox - box.tl()));
+    cv::dilate(support, support, cv::Mat(), {-1, -1}, kShiftMarginPx);
+    return shift_explained_share(slow_luma_, background_.background(), box, support) >=
+           p_.shift_share_max;
+  }
+
   // Whether the ring around box changed the way the region did (lift_grey), by at least
   // surround_lift_ratio_max of it.
   bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
@@ -360,8 +386,8 @@ class Method3 final : public MethodBase {
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
     // (docs/EVALUATION_HISTORY.md).
     v.keep = colour && texture && context_ok && c.bbox.height >= p_.min_height_px;
-    v.pass =
-        *v.keep && dynamic && !scattered(track) && !changes_with_surroundings(c.bbox, lift_grey);
+    v.pass = *v.keep && dynamic && !scattered(track) &&
+             !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c);
     v.withdraw = track.alarm_frames == 1 && stuck(track);
     return v;
   }

@@ -366,6 +366,38 @@ TEST_CASE("the change around a box is read on the ring between its two margins",
   CHECK(mean_change_around(frame, background, {0, 0, 80, 60}, 2, 8) == 0.0);
 }
 
+TEST_CASE("the shift test: a shifted background explains its change, a translucent lift does not",
+          "[detect]") {
+  // A smooth texture (periods of 19 and 25 px), its value at any real position.
+  const auto texture = [](double u, double v) {
+    return 120 + 40 * std::sin(u / 3.0) + 30 * std::cos(v / 4.0);
+  };
+  cv::Mat1f background(60, 80);
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u)
+      background(v, u) = float(texture(u, v));
+  const cv::Rect box(30, 20, 16, 12);
+  const cv::Mat1b mask(box.size(), std::uint8_t(255));
+  const auto frame_of = [&](auto value_at) {
+    cv::Mat1b frame(background.size());
+    for (int v = 0; v < frame.rows; ++v)
+      for (int u = 0; u < frame.cols; ++u)
+        frame(v, u) = cv::saturate_cast<std::uint8_t>(value_at(u, v));
+    return frame;
+  };
+  // The scene moved by 0.7 px right and 0.4 px down: all but rounding and the linearisation.
+  const cv::Mat1b shifted = frame_of([&](int u, int v) { return texture(u - 0.7, v - 0.4); });
+  CHECK(shift_explained_share(shifted, background, box, mask) > 0.9);
+  // Smoke: 40 % of a grey of 190 over the same texture. Its change, 0.4 (190 - B), follows the
+  // texture's level, not its slope.
+  const cv::Mat1b smoke =
+      frame_of([&](int u, int v) { return texture(u, v) + 0.4 * (190 - texture(u, v)); });
+  CHECK(shift_explained_share(smoke, background, box, mask) < 0.2);
+  // No gradient to shift: nothing is explained.
+  const cv::Mat1f flat(60, 80, 100.0f);
+  CHECK(shift_explained_share(cv::Mat1b(60, 80, std::uint8_t(110)), flat, box, mask) == 0.0);
+}
+
 TEST_CASE("candidates: components merge across small gaps, specks are dropped", "[detect]") {
   cv::Mat1b fg(50, 50, std::uint8_t(0));
   fg(cv::Rect(5, 5, 4, 4)).setTo(255);

@@ -824,3 +824,44 @@ TEST_CASE("Method 3: a speck that bursts into scattered sparkles raises no alarm
   auto d = make(Method::m3, Variant::standard);
   CHECK(run(*d, 40, 0.5).alarm_on_plume);
 }
+
+namespace {
+
+// A soft ridge line (an 8-px ramp from sky to land at row 120) that, from frame 10, stands
+// raised by a growing offset (0.5 px, then 0.25 px more a second, up to 3 px) over a run of
+// columns that widens by one a second: the mast's shake, not quite taken out by the
+// stabiliser, leaves a band along the ridge (seed 3's clear18). The band grows and rises in
+// place, its new pixels grey land seen against the sky.
+cv::Mat raised_ridge_frame(int k) {
+  cv::Mat frame(kSize, CV_8UC3);
+  const cv::Vec3f sky(205, 195, 185), land(100, 120, 110);
+  for (int u = 0; u < kSize.width; ++u) {
+    const bool raised = k >= 10 && u >= 140 && u < 150 + std::min(k - 10, 30);
+    const double offset_px = raised ? std::min(0.5 + 0.25 * (k - 10), 3.0) : 0.0;
+    for (int v = 0; v < kSize.height; ++v) {
+      const float land_share = float(std::clamp((v + offset_px - 116.0) / 8.0, 0.0, 1.0));
+      const cv::Vec3f c = sky * (1 - land_share) + land * land_share;
+      frame.at<cv::Vec3b>(v, u) =
+          cv::Vec3b(cv::saturate_cast<uchar>(c[0]), cv::saturate_cast<uchar>(c[1]),
+                    cv::saturate_cast<uchar>(c[2]));
+    }
+  }
+  return frame;
+}
+
+}  // namespace
+
+TEST_CASE("Method 3: a band that a shifted ridge line leaves is no alarm", "[detect][m3]") {
+  // Its change is what a shift of the background by up to 3 px gives, which the shift test
+  // (shift_explained_share over the region and 2 px around it) finds; every other clue passes.
+  const auto alarms = [](double shift_share_max) {
+    auto d = standard_with(Method::m3, {{"shift_share_max", shift_share_max}});
+    int n = 0;
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(raised_ridge_frame(k), k).regions)
+        n += r.alarm;
+    return n;
+  };
+  CHECK(alarms(0) > 10);  // the test off
+  CHECK(alarms(0.7) == 0);
+}

@@ -44,6 +44,13 @@ double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::R
 double mean_change_around(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect box,
                           int inner_px, int outer_px);
 
+// The share (0..1) of the change frame - background over the pixels of mask (roi-sized) in roi
+// that a shift of the background explains: the least-squares fit of the change to the
+// background's gradients, d = -(gx dx + gy dy), as Lucas-Kanade linearises a small motion.
+// 0 where the background has no gradient to shift.
+double shift_explained_share(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
+                             const cv::Mat1b& mask);
+
 // Calls at(x, y) with each column x of a 0/255 mask that holds a pixel and the row y of its
 // lowest one: a region's foot, where smoke rises from the ground (the FRI rule, Method 3's
 // silhouette). Stops early when at() returns true; returns whether one did.
