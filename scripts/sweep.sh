@@ -100,6 +100,10 @@ if sweeps m3; then
   # must keep to raise the alarm.
   export LABEL="m3 scatter"
   for r in 0 0.25 0.35 0.45; do run m3 "scatter_fill_ratio_min=$r"; done
+  # The shift test (seventeenth pass): off, then the share of a region's change that a shift of
+  # the background may explain.
+  export LABEL="m3 shift"
+  for r in 0 0.5 0.6 0.7 0.8; do run m3 "shift_share_max=$r"; done
   unset LABEL
 fi
 
