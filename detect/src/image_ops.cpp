@@ -86,7 +86,7 @@ double shift_explained_share(const cv::Mat1b& frame, const cv::Mat1f& background
       dd += d * d;
     }
   const double det = gxx * gyy - gxy * gxy;
-  if (!(dd > 0) || !(det > 1e-9 * (gxx + gyy) * (gxx + gyy)) || det <= 0) return 0;
+  if (!(dd > 0) || !(det > 1e-9 * (gxx + gyy) * (gxx + gyy))) return 0;  // no slope to fit
   // The fitted coefficients a, b of d ~ a gx + b gy, and the part of sum d^2 they explain.
   const double a = (gyy * gxd - gxy * gyd) / det, b = (gxx * gyd - gxy * gxd) / det;
   return std::clamp((a * gxd + b * gyd) / dd, 0.0, 1.0);

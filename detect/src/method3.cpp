@@ -151,8 +151,12 @@ struct Method3Params {
   // against the sky, is a band that grows and rises in place and passes every other clue (seed
   // 3's clear18). It is the displacement test of Elgammal, Harwood and Davis (ECCV 2000), which
   // suppresses foreground that matches the background a pixel or two away, read over a region
-  // instead of per pixel. Seeds 1-4, at the alarms raised: those in smoke sequences had a
-  // share of at most 0.62 (median 0.09), the ridge bands 0.69-0.87 (our choice, 0 = off).
+  // instead of per pixel (0 = off). Seeds 1-4, at the alarms raised: those in smoke sequences
+  // had a share of at most 0.62 (median 0.09), 13 of the ridge bands' 17 alarms 0.69-0.87.
+  // Chosen by the sweep (docs/EVALUATION.md: 0.5-0.8 and off tie on MCC, 0.7 has the most cd
+  // and then the best MCC). Pooled over seeds 1-4 the adaptive variant's false-alarm frames fall
+  // from 27 to 3 and the standard one's from 35 to 25; on the held-out seeds 5-8 the standard
+  // one's from 55 to 32; not one smoke frame lost.
   double shift_share_max = 0.7;
   // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
   // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
