@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -67,6 +68,18 @@ std::unique_ptr<Detector> make(Method m, Variant v, const SceneMaps& maps = {},
 std::unique_ptr<Detector> standard_with(Method method,
                                         const std::map<std::string, double>& overrides) {
   return make(method, Variant::standard, {}, {}, overrides);
+}
+
+// Alarm regions of Method 3 standard, parameters overridden by name, summed over `frames`
+// frames of a scene (frame_at(k) is frame k, at k seconds).
+int method3_alarms(const std::map<std::string, double>& overrides, int frames,
+                   const std::function<cv::Mat(int)>& frame_at) {
+  auto d = standard_with(Method::m3, overrides);
+  int alarms = 0;
+  for (int k = 0; k < frames; ++k)
+    for (const auto& r : d->process(frame_at(k), k).regions)
+      alarms += r.alarm;
+  return alarms;
 }
 
 // Terrain seen through haze: the test texture blended towards a haze colour.
@@ -142,13 +155,8 @@ int method3_patch_alarms(cv::Mat (*frame_at)(const cv::Mat&, int), const std::st
                          double value) {
   std::map<std::string, double> overrides{{"young_span_s", 0}, {"input_alpha", 0.5}};
   overrides[parameter] = value;
-  auto d = standard_with(Method::m3, overrides);
   const cv::Mat bg = vigil::test::textured_background(kSize);
-  int alarms = 0;
-  for (int k = 0; k < 40; ++k)
-    for (const auto& r : d->process(frame_at(bg, k), k).regions)
-      alarms += r.alarm;
-  return alarms;
+  return method3_alarms(overrides, 40, [&](int k) { return frame_at(bg, k); });
 }
 
 }  // namespace
@@ -711,12 +719,8 @@ TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens
           "[detect][m3]") {
   const cv::Mat bg = hazy_background(0.3, cv::Scalar(165, 170, 160));
   const auto alarms = [&](double thin_width_px, int ramp_frames, bool broad, double rise_max = 0) {
-    auto d = standard_with(Method::m3, {{"thin_width_px", thin_width_px}, {"rise_max", rise_max}});
-    int n = 0;
-    for (int k = 0; k < 90; ++k)
-      for (const auto& r : d->process(slow_brightening_frame(bg, k, ramp_frames, broad), k).regions)
-        n += r.alarm;
-    return n;
+    return method3_alarms({{"thin_width_px", thin_width_px}, {"rise_max", rise_max}}, 90,
+                          [&](int k) { return slow_brightening_frame(bg, k, ramp_frames, broad); });
   };
   // The column comes up over 15 to 65 s: Collins' threshold, which follows 5x the background's
   // lag, outruns it; the thin-change test (the default) finds it.
@@ -762,12 +766,8 @@ TEST_CASE("Method 3: a dark patch that haze lightens with the land around it is 
           "[detect][m3]") {
   const cv::Mat bg = vigil::test::textured_background(kSize);
   const auto alarms = [&](const std::map<std::string, double>& overrides, float dark) {
-    auto d = standard_with(Method::m3, overrides);
-    int n = 0;
-    for (int k = 0; k < 60; ++k)
-      for (const auto& r : d->process(haze_over_dark_patch_frame(bg, k, 0.01f, dark), k).regions)
-        n += r.alarm;
-    return n;
+    return method3_alarms(overrides, 60,
+                          [&](int k) { return haze_over_dark_patch_frame(bg, k, 0.01f, dark); });
   };
   for (const float dark : {40.0f, 80.0f}) {
     CAPTURE(dark);
@@ -855,12 +855,7 @@ TEST_CASE("Method 3: a band that a shifted ridge line leaves is no alarm", "[det
   // Its change is what a shift of the background by up to 3 px gives, which the shift test
   // (shift_explained_share over the region and 2 px around it) finds; every other clue passes.
   const auto alarms = [](double shift_share_max) {
-    auto d = standard_with(Method::m3, {{"shift_share_max", shift_share_max}});
-    int n = 0;
-    for (int k = 0; k < 40; ++k)
-      for (const auto& r : d->process(raised_ridge_frame(k), k).regions)
-        n += r.alarm;
-    return n;
+    return method3_alarms({{"shift_share_max", shift_share_max}}, 40, raised_ridge_frame);
   };
   CHECK(alarms(0) > 10);  // the test off
   CHECK(alarms(0.7) == 0);
