@@ -15,6 +15,68 @@ constexpr float kNoLimit = 1e30f;
 std::uint16_t to_fixed(float grey) {
   return cv::saturate_cast<std::uint16_t>(grey * kGreyFixedOne);
 }
+
+// One box sum of a row: values[x] and then values[x + k] for k = -radius .. radius, k != 0, in
+// that order, the box cut at the row's ends (so the sums are the same to the bit whichever path
+// computes them).
+float box_sum_at(const float* values, int x, int cols, int radius) {
+  float sum = values[x];
+  for (int k = -radius; k <= radius; ++k)
+    if (k != 0 && x + k >= 0 && x + k < cols) sum += values[x + k];
+  return sum;
+}
+
+// The box sums of two rows, four pixels at a time from `from` while the box lies inside the row
+// (x + kRadius < cols), with the radius known to the compiler so that each box is one run of
+// loads and adds; returns where it stopped.
+template <int kRadius>
+int box_sums_inside(const float* a, const float* b, int from, int cols, float* sums_a,
+                    float* sums_b) {
+#if CV_SIMD128
+  for (; from + 4 + kRadius <= cols; from += 4) {
+    cv::v_float32x4 sum_a = cv::v_load(a + from), sum_b = cv::v_load(b + from);
+    for (int k = -kRadius; k <= kRadius; ++k) {  // unrolled: kRadius is a constant
+      if (k == 0) continue;
+      sum_a = sum_a + cv::v_load(a + from + k);
+      sum_b = sum_b + cv::v_load(b + from + k);
+    }
+    cv::v_store(sums_a + from, sum_a);
+    cv::v_store(sums_b + from, sum_b);
+  }
+#else
+  (void)a, (void)b, (void)cols, (void)sums_a, (void)sums_b;
+#endif
+  return from;
+}
+
+// The box sums of two rows at radius, the box cut at the row's ends.
+void box_sums(const float* a, const float* b, int cols, int radius, float* sums_a, float* sums_b) {
+  int x = 0;
+  const auto one_at_a_time = [&](int until) {
+    for (; x < until; ++x) {
+      sums_a[x] = box_sum_at(a, x, cols, radius);
+      sums_b[x] = box_sum_at(b, x, cols, radius);
+    }
+  };
+  one_at_a_time(std::min(radius, cols));  // the box cut at the row's start
+  switch (radius) {                       // the widths the sweep tries (thin_width_px 7 to 13)
+    case 3:
+      x = box_sums_inside<3>(a, b, x, cols, sums_a, sums_b);
+      break;
+    case 4:
+      x = box_sums_inside<4>(a, b, x, cols, sums_a, sums_b);
+      break;
+    case 5:
+      x = box_sums_inside<5>(a, b, x, cols, sums_a, sums_b);
+      break;
+    case 6:
+      x = box_sums_inside<6>(a, b, x, cols, sums_a, sums_b);
+      break;
+    default:
+      break;
+  }
+  one_at_a_time(cols);
+}
 }  // namespace
 
 void add_parameters(ParamTable& table, CollinsParams& params) {
@@ -89,26 +151,13 @@ void CollinsBackground::thin_change_row(const std::uint8_t* in, const float* bg,
     masked[u] = background ? d : 0.0f;
     flag[u] = background ? 1.0f : 0.0f;
   }
-  // The box's sums: the centre, then one shifted row at a time (each pass a plain vector add);
-  // at the row's ends the box is cut.
-  std::copy(masked, masked + n, box_sum_.begin());
-  std::copy(flag, flag + n, box_count_.begin());
+  // The box's sums, each the centre and then its neighbours from left to right (at the row's
+  // ends the box is cut).
   const int radius = std::min(int(params_.thin_width_px) / 2, cols - 1);
-  for (int k = -radius; k <= radius; ++k) {
-    if (k == 0) continue;
-    const int lo = std::max(0, -k), hi = std::min(cols, cols - k);
-    float* __restrict sums = box_sum_.data();
-    float* __restrict counts = box_count_.data();
-    const float* __restrict m = masked + k;
-    const float* __restrict f = flag + k;
-    for (int x = lo; x < hi; ++x) {
-      sums[x] += m[x];
-      counts[x] += f[x];
-    }
-  }
+  float* __restrict sums = box_sum_.data();
+  float* __restrict counts = box_count_.data();
+  box_sums(masked, flag, cols, radius, sums, counts);
   // h: I - B less the box's mean; 0 where the box holds no background pixel.
-  const float* __restrict sums = box_sum_.data();
-  const float* __restrict counts = box_count_.data();
   int x = 0;
 #if CV_SIMD128
   const cv::v_float32x4 v_zero = cv::v_setzero_f32();
@@ -181,6 +230,7 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
                           v_to_fixed = cv::v_setall_f32(kGreyFixedOne);
     for (; u + 16 <= luma.cols; u += 16) {
       cv::v_float32x4 i4[4], p1_4[4], p2_4[4], thin4[4];
+      cv::v_int32x4 fg4[4];
       widen(in + u, i4);
       widen(prev + u, p1_4);
       widen(prev2 + u, p2_4);
@@ -214,10 +264,11 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
             cv::v_select(moving, v_zero, cv::v_select(any_fg, v_rate_fg, v_rate_bg));
         cv::v_store(bg + x, cv::v_muladd(rate, i - b, b));
         cv::v_store(th + x, cv::v_select(moving | is_fg, thr, updated_v(thr, diff, v_rise)));
-        const int bits = cv::v_signmask(any_fg);
-        for (int j = 0; j < 4; ++j)
-          fg[x + j] = (bits >> j) & 1 ? 255 : 0;
+        fg4[k] = cv::v_reinterpret_as_s32(any_fg);
       }
+      // The lanes' masks (all ones or zero) packed down to 255 or 0 a byte, with saturation.
+      cv::v_store(fg + u, cv::v_reinterpret_as_u8(
+                              cv::v_pack(cv::v_pack(fg4[0], fg4[1]), cv::v_pack(fg4[2], fg4[3]))));
       if constexpr (kThin) {
         // Back to fixed point, rounded to nearest (even) as cv::saturate_cast is below.
         cv::v_store(thin_th + u, cv::v_pack_u(cv::v_round(thin4[0] * v_to_fixed),

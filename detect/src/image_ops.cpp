@@ -160,15 +160,20 @@ std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels
   }
   // Merge boxes that, grown by the gap, touch; repeat until nothing changes. After the merge the
   // grown boxes are disjoint, so each box holds the pixels of its own group only (and specks).
+  // Each pass lets a box absorb every later box it touches as it grows; a box it came to touch
+  // only by growing, earlier in the list, is caught by the next pass. The groups do not depend
+  // on the order of the merges, and each keeps the place of its first box.
   for (bool merged = true; merged;) {
     merged = false;
-    for (std::size_t i = 0; i < boxes.size() && !merged; ++i)
-      for (std::size_t j = i + 1; j < boxes.size(); ++j) {
-        if ((grown_by(boxes[i], merge_gap_px) & boxes[j]).empty()) continue;
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+      for (std::size_t j = i + 1; j < boxes.size();) {
+        if ((grown_by(boxes[i], merge_gap_px) & boxes[j]).empty()) {
+          ++j;
+          continue;
+        }
         boxes[i] |= boxes[j];
         boxes.erase(boxes.begin() + std::ptrdiff_t(j));
         merged = true;
-        break;
       }
   }
   for (const auto& box : boxes) {

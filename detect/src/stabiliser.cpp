@@ -1,5 +1,6 @@
 #include "vigil/detect/stabiliser.hpp"
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -59,6 +60,11 @@ void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
   const std::uint16_t wx1 = weight(shift.x - ix), wy1 = weight(shift.y - iy);
   const std::uint16_t wx0 = std::uint16_t(256 - wx1), wy0 = std::uint16_t(256 - wy1);
   const int w = bgr.cols, h = bgr.rows, n = 3 * w;
+#if CV_SIMD128
+  const cv::v_uint16x8 v_wx0 = cv::v_setall_u16(wx0), v_wx1 = cv::v_setall_u16(wx1);
+  const cv::v_uint16x8 v_wy0 = cv::v_setall_u16(wy0), v_wy1 = cv::v_setall_u16(wy1);
+  const cv::v_uint16x8 v_half = cv::v_setall_u16(128);
+#endif
   // Columns whose two samples are both inside the frame, where no clamping is needed.
   const int first = std::clamp(-ix, 0, w), last = std::clamp(w - 2 - ix, -1, w - 1);
   std::vector<std::uint16_t> rows[2] = {std::vector<std::uint16_t>(std::size_t(n)),
@@ -75,9 +81,24 @@ void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
     };
     clamped(0, std::min(first, w));
     if (first <= last) {
-      const std::uint8_t* a = src + 3 * (first + ix);
-      std::uint16_t* d = dst + 3 * first;
-      for (int k = 0, m = 3 * (last - first + 1); k < m; ++k)
+      const std::uint8_t* __restrict a = src + 3 * (first + ix);
+      std::uint16_t* __restrict d = dst + 3 * first;
+      const int m = 3 * (last - first + 1);
+      int k = 0;
+#if CV_SIMD128
+      // Sixteen values at a time in 16-bit lanes, as the scalar loop's arithmetic: every
+      // product and sum fits 16 bits (the weights sum to 256), which the compiler cannot know
+      // and so widens to 32.
+      for (; k + 16 <= m; k += 16) {
+        cv::v_uint16x8 left[2], right[2];
+        cv::v_expand(cv::v_load(a + k), left[0], left[1]);
+        cv::v_expand(cv::v_load(a + k + 3), right[0], right[1]);
+        for (int part = 0; part < 2; ++part)
+          cv::v_store(d + k + 8 * part, cv::v_shr<8>(cv::v_mul_wrap(v_wx0, left[part]) +
+                                                     cv::v_mul_wrap(v_wx1, right[part]) + v_half));
+      }
+#endif
+      for (; k < m; ++k)
         d[k] = std::uint16_t((wx0 * a[k] + wx1 * a[k + 3] + 128) >> 8);
     }
     clamped(std::max(last + 1, first), w);
@@ -87,8 +108,19 @@ void shift_bilinear(const cv::Mat& bgr, cv::Point2d shift, cv::Mat& out) {
     const std::uint16_t* upper = rows[y % 2].data();
     std::uint16_t* lower = rows[(y + 1) % 2].data();
     horizontal(y + iy + 1, lower);  // the next output row's upper row
-    std::uint8_t* d = out.ptr<std::uint8_t>(y);
-    for (int k = 0; k < n; ++k)
+    std::uint8_t* __restrict d = out.ptr<std::uint8_t>(y);
+    int k = 0;
+#if CV_SIMD128
+    for (; k + 16 <= n; k += 16) {
+      cv::v_uint16x8 blended[2];
+      for (int part = 0; part < 2; ++part)
+        blended[part] =
+            cv::v_shr<8>(cv::v_mul_wrap(v_wy0, cv::v_load(upper + k + 8 * part)) +
+                         cv::v_mul_wrap(v_wy1, cv::v_load(lower + k + 8 * part)) + v_half);
+      cv::v_store(d + k, cv::v_pack(blended[0], blended[1]));
+    }
+#endif
+    for (; k < n; ++k)
       d[k] = std::uint8_t((wy0 * upper[k] + wy1 * lower[k] + 128) >> 8);
   }
 }

@@ -155,7 +155,7 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   const cv::Size size(103, 7);
   CollinsParams p;
   p.rise_max = GENERATE(0.0, 2.0);
-  p.thin_width_px = GENERATE(0.0, 7.0);
+  p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 15.0);  // 15: a box width without its own path
   CAPTURE(p.rise_max, p.thin_width_px);
   CollinsBackground background(p);
   // H, the thin-change test's threshold, is kept in 1/256 of a grey level.

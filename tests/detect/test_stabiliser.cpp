@@ -61,17 +61,36 @@ TEST_CASE("shift_bilinear is the exact bilinear translation to within 1.5 grey l
     return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
            fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
   };
+  // The fixed-point form the header documents, one pixel at a time: what the vectorised rows
+  // must give to the grey level.
+  const auto fixed = [&](int u, int v, int c, cv::Point2d s) {
+    const int x0 = int(std::floor(s.x)) + u, y0 = int(std::floor(s.y)) + v;
+    const int wx1 = int(std::lround((s.x - std::floor(s.x)) * 256));
+    const int wy1 = int(std::lround((s.y - std::floor(s.y)) * 256));
+    const auto at = [&](int xx, int yy) {
+      return int(view.at<cv::Vec3b>(std::clamp(yy, 0, view.rows - 1),
+                                    std::clamp(xx, 0, view.cols - 1))[c]);
+    };
+    const auto row = [&](int yy) {
+      return ((256 - wx1) * at(x0, yy) + wx1 * at(x0 + 1, yy) + 128) >> 8;
+    };
+    return ((256 - wy1) * row(y0) + wy1 * row(y0 + 1) + 128) >> 8;
+  };
   const cv::Point2d shifts[] = {{0.3, 0.4}, {-0.7, 1.6}, {2.25, -1.5}, {-3.9, -0.05}, {0, 0}};
   for (const cv::Point2d s : shifts) {
     CAPTURE(s.x, s.y);
     cv::Mat ours;
     shift_bilinear(view, s, ours);
     double worst = 0;
+    int off_fixed = 0;
     for (int v = 0; v < view.rows; ++v)
       for (int u = 0; u < view.cols; ++u)
-        for (int c = 0; c < 3; ++c)
+        for (int c = 0; c < 3; ++c) {
           worst = std::max(worst, std::abs(ours.at<cv::Vec3b>(v, u)[c] - exact(u, v, c, s)));
+          off_fixed += ours.at<cv::Vec3b>(v, u)[c] != fixed(u, v, c, s);
+        }
     CHECK(worst <= 1.5);  // weights in 1/256 and a rounding after each pass
+    CHECK(off_fixed == 0);
   }
 }
 
