@@ -411,6 +411,32 @@ TEST_CASE("candidates: components merge across small gaps, specks are dropped", 
   CHECK(cv::countNonZero(c[0].mask) == 32);
 }
 
+TEST_CASE("candidates: a box reached only by the union of two others joins them", "[detect]") {
+  // P and Q touch across a corner gap; R is more than the gap from either, but inside the box
+  // of the two together, so the merge must go on after P and Q merge. Beside them, S and T are
+  // more than the gap apart and stay two candidates. Flipped four ways, so that R comes before
+  // and after P and Q in the order the boxes are found.
+  cv::Mat1b drawn(60, 80, std::uint8_t(0));
+  drawn(cv::Rect(2, 12, 9, 9)).setTo(255);   // P
+  drawn(cv::Rect(13, 2, 9, 9)).setTo(255);   // Q: 2 px right of P and 1 px above it
+  drawn(cv::Rect(2, 2, 3, 3)).setTo(255);    // R: 8 px left of Q, 7 px above P
+  drawn(cv::Rect(40, 40, 4, 4)).setTo(255);  // S
+  drawn(cv::Rect(48, 40, 4, 4)).setTo(255);  // T: 4 px right of S, beyond the 3-px gap
+  const int flip = GENERATE(2, 0, 1, -1);    // 2: as drawn; else cv::flip's code
+  CAPTURE(flip);
+  cv::Mat1b fg = drawn.clone();
+  if (flip != 2) cv::flip(drawn, fg, flip);
+  ComponentScratch scratch;
+  auto c = candidates_of(fg, 6, 3, scratch);
+  std::sort(c.begin(), c.end(),
+            [](const auto& a, const auto& b) { return a.pixel_count > b.pixel_count; });
+  REQUIRE(c.size() == 3);
+  CHECK(c[0].bbox.size() == cv::Size(20, 19));
+  CHECK(c[0].pixel_count == 81 + 81 + 9);
+  CHECK(c[1].bbox.size() == cv::Size(4, 4));
+  CHECK(c[2].bbox.size() == cv::Size(4, 4));
+}
+
 TEST_CASE("with the min-area rule, candidates below the pixel minimum are kept from 30 m^2 on",
           "[detect]") {
   // Left half 10 m^2 per pixel (far land), right half 1 m^2 (near land); no edges of the maps.
