@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <opencv2/core/hal/intrin.hpp>
 
 namespace vigil::detect {
@@ -59,22 +60,17 @@ void box_sums(const float* a, const float* b, int cols, int radius, float* sums_
     }
   };
   one_at_a_time(std::min(radius, cols));  // the box cut at the row's start
-  switch (radius) {                       // the widths the sweep tries (thin_width_px 7 to 13)
-    case 3:
-      x = box_sums_inside<3>(a, b, x, cols, sums_a, sums_b);
-      break;
-    case 4:
-      x = box_sums_inside<4>(a, b, x, cols, sums_a, sums_b);
-      break;
-    case 5:
-      x = box_sums_inside<5>(a, b, x, cols, sums_a, sums_b);
-      break;
-    case 6:
-      x = box_sums_inside<6>(a, b, x, cols, sums_a, sums_b);
-      break;
-    default:
-      break;
-  }
+  // The unrolled paths, by radius: the widths the sweep tries (thin_width_px 7 to 13).
+  using Inside = int (*)(const float*, const float*, int, int, float*, float*);
+  constexpr Inside kInside[] = {nullptr,
+                                nullptr,
+                                nullptr,
+                                box_sums_inside<3>,
+                                box_sums_inside<4>,
+                                box_sums_inside<5>,
+                                box_sums_inside<6>};
+  if (radius < int(std::size(kInside)) && kInside[radius])
+    x = kInside[radius](a, b, x, cols, sums_a, sums_b);
   one_at_a_time(cols);
 }
 }  // namespace
