@@ -85,13 +85,18 @@ struct Method3Params {
   // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
   double growth_span_s = 8;
   // A track younger than that passes the test over this shorter span when its region grew in
-  // every one of the last dynamics_steps steps, its top rose over the span and its box now holds
-  // the box then (within young_box_slack_px): a young plume grows around its first outline from
-  // its first seconds, while a lasting change's edge, which the 8 s are there for, does not keep
-  // growing, and a drifting shadow leaves its first outline (our choice; 0 = off). Pooled over
-  // seeds 1-4 the first alarms come ~5 frames earlier, cd +0.016 standard and +0.018 adaptive, with
-  // no added false-alarm frame (docs/EVALUATION_HISTORY.md).
+  // its last steps (young_grown_min, below: every one of them), its top rose over the span and its
+  // box now holds the box then (within young_box_slack_px): a young plume grows around its first
+  // outline from its first seconds, while a lasting change's edge, which the 8 s are there for,
+  // does not keep growing, and a drifting shadow leaves its first outline (our choice; 0 = off).
+  // Pooled over seeds 1-4 the first alarms come ~5 frames earlier, cd +0.016 standard and +0.018
+  // adaptive, with no added false-alarm frame (docs/EVALUATION_HISTORY.md).
   double young_span_s = 3, young_box_slack_px = 1;
+  // How many of the dynamics_steps - 1 steps the young path reads must have added pixels: every
+  // one. 1 and 2 bring alarms sooner (seeds 1-4, adaptive cd +0.006) for more false alarms,
+  // glitter on water (standard variant: 25 -> 37 frames; held-out seeds 5-8: 32 -> 53): a
+  // stated departure from the sweep's tie rule, which would take 1 (docs/EVALUATION.md).
+  double young_grown_min = 3;
   // A region whose box and pixel count have not changed over this many observations is a stuck
   // background patch (the edge of a lasting change, left by a passing shadow), not smoke, which
   // never holds still to the pixel (our choice; found on the false alarms of seed 2, clear17,
@@ -182,6 +187,7 @@ struct Method3Params {
     t.add("growth_span_s", &growth_span_s);
     t.add("young_span_s", &young_span_s);
     t.add("young_box_slack_px", &young_box_slack_px);
+    t.add("young_grown_min", &young_grown_min);
     t.add("min_height_px", &min_height_px);
     t.add("water_foot_gap_px", &water_foot_gap_px);
     t.add("frozen_steps", &frozen_steps);
@@ -300,7 +306,7 @@ class Method3 final : public MethodBase {
     if (!span && p_.young_span_s > 0) {
       span = track.before(now.t_s, p_.young_span_s);
       const cv::Rect around = grown_by(now.bbox, int(p_.young_box_slack_px));
-      grew = span && grown == int(steps) - 1 && now.top_y() < span->top_y() &&
+      grew = span && grown >= int(p_.young_grown_min) && now.top_y() < span->top_y() &&
              (span->bbox & around) == span->bbox;
     }
     return grew && growing >= p_.dynamics_growing_min - 1 &&

@@ -249,41 +249,77 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
   CHECK(alarms(1000) > 0);
 }
 
-TEST_CASE("Method 3: a plume growing in place in every step is alarmed before its track is 8 s old",
-          "[detect][m3]") {
+// The first frame a Method 3 standard detector alarms on a plume rising from kSource whose
+// radius is radius_at(k) px from frame 10 on (-1: never), and the first frame a region on it
+// was seen, alarm or not.
+struct FirstAlarm {
+  int alarm = -1, seen = -1;
+};
+FirstAlarm first_alarm_on_plume(const std::map<std::string, double>& overrides,
+                                int (*radius_at)(int)) {
   const cv::Mat bg = vigil::test::textured_background(kSize);
-  int first_seen = -1;  // the first frame with a region on the plume, alarm or not
-  const auto first_alarm = [&](double young_span_s) {
-    auto d = standard_with(Method::m3, {{"young_span_s", young_span_s}, {"confirm_frames", 2}});
-    first_seen = -1;
-    for (int k = 0; k < 40; ++k) {
-      cv::Mat frame = bg;
-      const int radius = 8 + std::max(k - 10, 0);  // 1 px a second, upwards from row 160
-      if (k >= 10)
-        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions) {
-        if (!r.bbox.contains(kSource)) continue;
-        if (first_seen < 0) first_seen = k;
-        if (r.alarm) return k;
+  auto d = standard_with(Method::m3, overrides);
+  FirstAlarm first;
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat frame = bg;
+    const int radius = radius_at(k);
+    if (k >= 10) frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions) {
+      if (!r.bbox.contains(kSource)) continue;
+      if (first.seen < 0) first.seen = k;
+      if (r.alarm) {
+        first.alarm = k;
+        return first;
       }
     }
-    return -1;
+  }
+  return first;
+}
+
+TEST_CASE("Method 3: a plume growing in place in every step is alarmed before its track is 8 s old",
+          "[detect][m3]") {
+  const auto every_second = [](int k) { return 8 + std::max(k - 10, 0); };  // 1 px/s, upwards
+  const auto first_alarm = [&](double young_span_s) {
+    return first_alarm_on_plume({{"young_span_s", young_span_s}, {"confirm_frames", 2}},
+                                every_second);
   };
-  const int without = first_alarm(0);
-  const int young = first_alarm(3), young_seen = first_seen;
-  CAPTURE(young, young_seen, without);
-  REQUIRE(young >= 10);
-  REQUIRE(young_seen >= 10);
-  REQUIRE(without >= 10);
+  const FirstAlarm without = first_alarm(0), young = first_alarm(3);
+  CAPTURE(young.alarm, young.seen, without.alarm);
+  REQUIRE(young.alarm >= 10);
+  REQUIRE(young.seen >= 10);
+  REQUIRE(without.alarm >= 10);
   // With the young span the dynamics pass on the track's 4th observation, this frame's
   // included, and the 2nd confirming frame raises the alarm on the 5th: 4 frames after the
   // region is first seen (5 when the dynamics read only the frames before this one).
-  CHECK(young - young_seen == 4);
+  CHECK(young.alarm - young.seen == 4);
   // Without it the track must be 8 s old first.
-  CHECK(without >= 10 + 9);
+  CHECK(without.alarm >= 10 + 9);
   // The cost: a lasting change's edge that grows in place in every step for 6 s, top rising,
   // passes as one too, and the standard variant keeps the alarm once the patch holds still.
   CHECK(method3_patch_alarms(still_patch_frame, "young_span_s", 3) > 0);
+}
+
+TEST_CASE("Method 3: young_grown_min sets how many of the young span's steps must add pixels",
+          "[detect][m3]") {
+  // The same plume, but every third second its edge pulls back by a pixel (and then grows by 3):
+  // of any 3 steps, 2 add pixels.
+  const auto stalling = [](int k) {
+    const int grown_s = std::max(k - 10, 0);
+    return 8 + grown_s - (grown_s % 3 == 2 ? 2 : 0);
+  };
+  const auto first_alarm = [&](double young_grown_min) {
+    return first_alarm_on_plume({{"young_grown_min", young_grown_min}, {"confirm_frames", 2}},
+                                stalling);
+  };
+  const FirstAlarm every_step = first_alarm(3), two_of_three = first_alarm(2);
+  CAPTURE(every_step.alarm, every_step.seen, two_of_three.alarm, two_of_three.seen);
+  REQUIRE(every_step.seen >= 10);
+  REQUIRE(two_of_three.alarm >= 10);
+  // At the default every step must add pixels: the young path never passes, and the alarm
+  // waits for the 8-s span. At 2 the young path passes, and the alarm comes as on the plume of
+  // the test above that grows in every step, 4 frames after the region is first seen.
+  CHECK(every_step.alarm >= every_step.seen + 8);
+  CHECK(two_of_three.alarm - two_of_three.seen == 4);
 }
 
 TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow does, is no alarm",
