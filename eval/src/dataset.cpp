@@ -67,6 +67,8 @@ Dataset load_dataset(const std::filesystem::path& dir, const LoadOptions& option
       if (f.contains("mask") && !f.at("mask").is_null()) e.mask = f.at("mask").get<std::string>();
       if (f.contains("smoke_distance_m") && !f.at("smoke_distance_m").is_null())
         e.smoke_distance_m = f.at("smoke_distance_m").get<double>();
+      if (f.contains("smoke_contrast") && !f.at("smoke_contrast").is_null())
+        e.smoke_contrast = f.at("smoke_contrast").get<double>();
       if (!std::filesystem::exists(d.path_of(e.image)))
         fail(manifest, where + ": image '" + e.image + "' is missing");
       if (e.mask && !std::filesystem::exists(d.path_of(*e.mask)))
@@ -103,13 +105,16 @@ Dataset load_dataset(const std::filesystem::path& dir, const LoadOptions& option
 
 void write_manifest(const Dataset& d) {
   json frames = json::array();
-  for (const auto& f : d.frames)
-    frames.push_back(
-        {{"image", f.image},
-         {"t_s", f.t_s},
-         {"smoke", f.smoke},
-         {"mask", f.mask ? json(*f.mask) : json(nullptr)},
-         {"smoke_distance_m", f.smoke_distance_m ? json(*f.smoke_distance_m) : json(nullptr)}});
+  for (const auto& f : d.frames) {
+    json frame = {
+        {"image", f.image},
+        {"t_s", f.t_s},
+        {"smoke", f.smoke},
+        {"mask", f.mask ? json(*f.mask) : json(nullptr)},
+        {"smoke_distance_m", f.smoke_distance_m ? json(*f.smoke_distance_m) : json(nullptr)}};
+    if (f.smoke_contrast) frame["smoke_contrast"] = *f.smoke_contrast;
+    frames.push_back(frame);
+  }
   json source = nullptr;
   if (d.source)
     source = {{"site", d.source->site},

@@ -37,10 +37,13 @@ std::string band_name(std::size_t band) {
   return km(kBandEdges_m[band]) + "-" + km(kBandEdges_m[band + 1]) + " km";
 }
 
-std::size_t band_of(const std::optional<double>& distance_m) {
-  if (!distance_m) return kBands;
+// The band of edges[band] <= value < edges[band + 1]; the last band (one past the edges' bands)
+// for an unknown value.
+template <std::size_t N>
+std::size_t band_of(const std::optional<double>& value, const double (&edges)[N]) {
+  if (!value) return N - 1;
   std::size_t band = 0;
-  while (band + 1 < kBands && *distance_m >= kBandEdges_m[band + 1])
+  while (band + 2 < N && *value >= edges[band + 1])
     ++band;
   return band;
 }
@@ -53,7 +56,7 @@ json bands_json(const RunOutcome& r) {
   std::vector<Tally> tally(kBands + 1);
   for (const auto& s : r.sequences) {
     if (!s.smoke) continue;
-    Tally& t = tally[band_of(s.source_distance_m)];
+    Tally& t = tally[band_of(s.source_distance_m, kBandEdges_m)];
     ++t.sequences;
     t.detected += s.detected;
     t.smoke_frames += s.smoke_frames;
@@ -72,6 +75,54 @@ json bands_json(const RunOutcome& r) {
          {"cd", double(t.detected_frames) / double(std::max<std::size_t>(t.smoke_frames, 1))}});
   }
   return out;
+}
+
+// Bands of the smoke's peak apparent contrast (FrameEntry::smoke_contrast): the thresholds at
+// which an observer is taken to see a dark object against the horizon, 0.02 (Koschmieder's, from
+// which the simulator's beta = 3.912 / V comes) and 0.05 (the WMO's, for the meteorological
+// optical range, WMO-No. 8), then our choice.
+constexpr double kContrastEdges[] = {0, 0.02, 0.05, 0.1, 0.2, INFINITY};
+constexpr std::size_t kContrastBands = std::size(kContrastEdges) - 1;
+// Smoke an observer sees: from the WMO's threshold on (the paper's ground truth was drawn by
+// observers, §6).
+constexpr double kObserverContrast = 0.05;
+
+// cd per band of the smoke's apparent contrast, frame by frame, and cd over the smoke frames an
+// observer sees (null when no frame's contrast is known).
+json contrast_json(const RunOutcome& r) {
+  std::vector<std::size_t> frames(kContrastBands + 1), detected(kContrastBands + 1);
+  for (const auto& s : r.sequences)
+    for (const auto& f : s.frames) {
+      if (!f.gt_smoke) continue;
+      const std::size_t band = band_of(f.smoke_contrast, kContrastEdges);
+      ++frames[band];
+      detected[band] += f.overlap;
+    }
+  const auto cd = [](std::size_t hits, std::size_t n) { return double(hits) / double(n); };
+  json bands = json::array();
+  std::size_t seen = 0, seen_detected = 0;
+  for (std::size_t band = 0; band <= kContrastBands; ++band) {
+    if (frames[band] == 0) continue;
+    const bool known = band < kContrastBands;
+    if (known && kContrastEdges[band] >= kObserverContrast) {
+      seen += frames[band];
+      seen_detected += detected[band];
+    }
+    bands.push_back({{"contrast_min", known ? json(kContrastEdges[band]) : json(nullptr)},
+                     {"contrast_max", known && std::isfinite(kContrastEdges[band + 1])
+                                          ? json(kContrastEdges[band + 1])
+                                          : json(nullptr)},
+                     {"smoke_frames", frames[band]},
+                     {"detected_frames", detected[band]},
+                     {"cd", cd(detected[band], frames[band])}});
+  }
+  json observer = nullptr;
+  if (frames[kContrastBands] < std::accumulate(frames.begin(), frames.end(), std::size_t(0)))
+    observer = {{"contrast_min", kObserverContrast},
+                {"smoke_frames", seen},
+                {"detected_frames", seen_detected},
+                {"cd", seen ? json(cd(seen_detected, seen)) : json(nullptr)}};
+  return {{"bands", bands}, {"seen_by_observer", observer}};
 }
 
 // An alarm placed within this share of the source's distance sends a crew to the right slope
@@ -139,6 +190,7 @@ json run_json(const RunOutcome& r) {
             {"missed", with_smoke - detected},
             {"farthest_detected_m", optional_json(farthest)}}},
           {"by_distance", bands_json(r)},
+          {"by_contrast", contrast_json(r)},
           {"placement", placement_json(r)},
           {"per_sequence", per_sequence}};
 }
@@ -177,6 +229,23 @@ void write_tables(const json& summary, const std::filesystem::path& path) {
                     r["method"].get<std::string>().c_str(), r["variant"].get<std::string>().c_str(),
                     b["band"].get<std::string>().c_str(), b["sequences"].get<std::size_t>(),
                     b["detected"].get<std::size_t>(), b["cd"].get<double>());
+      md << line;
+    }
+  md << "\n## cd by the smoke's peak apparent contrast\n\nSmoke frames by the contrast of their "
+        "smoke (docs/DATASET.md); an observer sees it from 0.05 on (WMO).\n\n| method | contrast "
+        "| smoke frames | detected | cd |\n|---|---|---|---|---|\n";
+  for (const auto& r : summary["runs"])
+    for (const auto& b : r["by_contrast"]["bands"]) {
+      const std::string range =
+          b["contrast_min"].is_null()
+              ? std::string("unknown")
+              : b["contrast_min"].dump() + (b["contrast_max"].is_null()
+                                                ? std::string(" and more")
+                                                : std::string("-") + b["contrast_max"].dump());
+      std::snprintf(line, sizeof line, "| %s - %s | %s | %zu | %zu | %.3f |\n",
+                    r["method"].get<std::string>().c_str(), r["variant"].get<std::string>().c_str(),
+                    range.c_str(), b["smoke_frames"].get<std::size_t>(),
+                    b["detected_frames"].get<std::size_t>(), b["cd"].get<double>());
       md << line;
     }
   md << "\n## Where the alarms place the smoke\n\nFor each alarm region on the smoke: its ground "

@@ -73,6 +73,7 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         o.frame = k;
         o.t_s = f.t_s;
         o.gt_smoke = f.smoke;
+        o.smoke_contrast = f.smoke_contrast;
         o.alarm = cv::countNonZero(detection) > 0;
         if (f.smoke && o.alarm) {
           if (!f.mask) {

@@ -25,6 +25,11 @@ const cv::Vec3f kCloud(240, 236, 235);
 constexpr double kVisibleOpacity = 0.05;  // membership 1 from this opacity on (E.1)
 constexpr double kRiseTimeS = 60.0;  // our choice: an incipient plume stops rising after ~1 min
 
+// Rec. 601 luma of a BGR colour.
+double luma(const cv::Vec3f& bgr) {
+  return 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2];
+}
+
 double smoothstep(double a, double b, double x) {
   const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
   return t * t * (3 - 2 * t);
@@ -174,6 +179,8 @@ SimFrame SceneRenderer::render(double t) const {
   // the terrain in front of them does not hide them.
   cv::Mat1f transparency(h, w, 1.0f);
   SimFrame frame;
+  // The scene without smoke, for the smoke's apparent contrast.
+  const cv::Mat3f without_smoke = spec_.plumes.empty() ? cv::Mat3f() : img.clone();
   const double fx = camera_.intrinsics().fx_px;
   const double beta = 3.912 / spec_.visibility_m;
   for (std::size_t k = 0; k < spec_.plumes.size(); ++k) {
@@ -248,9 +255,13 @@ SimFrame SceneRenderer::render(double t) const {
       const double alpha = 1.0 - transparency(v, u);
       const auto mu = std::uint8_t(std::lround(255 * std::min(1.0, alpha / kVisibleOpacity)));
       frame.smoke_mask(v, u) = mu;
-      members += mu >= 128;
+      if (mu < 128) continue;
+      ++members;
+      const double y0 = std::max(luma(without_smoke(v, u)), 1.0);
+      frame.smoke_contrast = std::max(frame.smoke_contrast, std::abs(luma(img(v, u)) - y0) / y0);
     }
   frame.smoke = members > 0;
+
   if (!frame.smoke) frame.smoke_distance_m.reset();
 
   // Camera: illumination and exposure, sensor noise, mast shake.

@@ -23,8 +23,9 @@ cv::Mat textured(int w, int h) {
   return m;
 }
 
-// Six frames: nothing for three, then a bright blob that appears, grows, and stays the same.
-Dataset smoke_sequence(const fs::path& dir) {
+// Six frames: nothing for three, then a bright blob that appears, grows, and stays the same;
+// its apparent contrast 0.03, 0.25 and 0.12, or unknown.
+Dataset smoke_sequence(const fs::path& dir, bool with_contrast = true) {
   Dataset d;
   d.dir = dir;
   d.sequence_id = "smoke";
@@ -47,6 +48,7 @@ Dataset smoke_sequence(const fs::path& dir) {
       f.mask = "masks/" + std::to_string(k) + ".png";
       cv::imwrite((dir / *f.mask).string(), mask);
       f.smoke_distance_m = 500.0 * k - 500;  // 1000, 1500, 2000 m
+      if (with_contrast) f.smoke_contrast = k == 3 ? 0.03 : k == 4 ? 0.25 : 0.12;
     }
     d.frames.push_back(f);
   }
@@ -114,6 +116,8 @@ TEST_CASE("a manifest round-trips", "[dataset]") {
   CHECK(read.frames[4].smoke);
   CHECK(read.frames[4].mask.value() == "masks/4.png");
   CHECK(read.frames[4].smoke_distance_m.value() == 1500.0);
+  CHECK(read.frames[4].smoke_contrast.value() == 0.25);
+  CHECK_FALSE(read.frames[0].smoke_contrast.has_value());
   CHECK_FALSE(read.frames[0].mask.has_value());
   CHECK_FALSE(read.source.has_value());
 }
@@ -217,18 +221,35 @@ TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
   CHECK(r["sequences"]["detected"] == 1);
   CHECK(r["sequences"]["farthest_detected_m"] == 1500.0);
   CHECK(r["per_sequence"][0]["time_to_detection_s"] == 0.0);
+  // By contrast: frame 3 (0.03) and 4 (0.25) detected, 5 (0.12) missed; an observer sees 4 and 5.
+  const auto& bands = r["by_contrast"]["bands"];
+  REQUIRE(bands.size() == 3);
+  CHECK(bands[0]["contrast_min"] == 0.02);
+  CHECK(bands[0]["contrast_max"] == 0.05);
+  CHECK(bands[0]["cd"].get<double>() == 1.0);
+  CHECK(bands[1]["contrast_min"] == 0.1);
+  CHECK(bands[1]["detected_frames"] == 0);
+  CHECK(bands[2]["contrast_min"] == 0.2);
+  CHECK(bands[2]["contrast_max"].is_null());
+  CHECK(bands[2]["smoke_frames"] == 1);
+  const auto& seen = r["by_contrast"]["seen_by_observer"];
+  CHECK(seen["smoke_frames"] == 2);
+  CHECK(seen["detected_frames"] == 1);
+  CHECK(seen["cd"].get<double>() == 0.5);
   for (const char* png : {"observer_cd.png", "observer_fa.png", "observer_mcc.png"})
     CHECK(fs::file_size(dir.path() / "report" / png) > 1000);
   std::ifstream tables(dir.path() / "report/tables.md");
   const std::string text((std::istreambuf_iterator<char>(tables)), {});
   CHECK_THAT(text, Catch::Contains("| floor - standard | 1 | 0 | 1500 |"));
+  CHECK_THAT(text, Catch::Contains("| floor - standard | 0.1-0.2 | 1 | 0 | 0.000 |"));
+  CHECK_THAT(text, Catch::Contains("| floor - standard | 0.2 and more | 1 | 1 | 1.000 |"));
 }
 
 TEST_CASE("the report places the alarms and bands the sequences by distance", "[runner]") {
   vigil::test::TempDir dir;
   const DetectorFactory placed = [](const Dataset&) { return std::make_unique<PlacedAlarms>(); };
   const RunOutcome run =
-      run_evaluation({smoke_sequence(dir.path() / "s")}, "placed", "standard", placed, {});
+      run_evaluation({smoke_sequence(dir.path() / "s", false)}, "placed", "standard", placed, {});
   REQUIRE(run.sequences.size() == 1);
   const auto& s = run.sequences[0];
   // The sources at 1000, 1500 and 2000 m against 1100 m: only the alarm on the smoke counts.
@@ -249,6 +270,11 @@ TEST_CASE("the report places the alarms and bands the sequences by distance", "[
   CHECK(r["by_distance"][0]["band"] == "0-2 km");
   CHECK(r["by_distance"][0]["detected"] == 1);
   CHECK(r["by_distance"][0]["cd"].get<double>() == 1.0);
+  // No contrast known: one band of unknown contrast, no observer's cd.
+  REQUIRE(r["by_contrast"]["bands"].size() == 1);
+  CHECK(r["by_contrast"]["bands"][0]["contrast_min"].is_null());
+  CHECK(r["by_contrast"]["bands"][0]["smoke_frames"] == 3);
+  CHECK(r["by_contrast"]["seen_by_observer"].is_null());
   std::ifstream tables(dir.path() / "report/tables.md");
   const std::string text((std::istreambuf_iterator<char>(tables)), {});
   CHECK_THAT(text, Catch::Contains("| placed - standard | 0-2 km | 1 | 1 | 1.000 |"));

@@ -136,3 +136,49 @@ TEST_CASE("same seed, same bytes, another seed, other bytes", "[sim]") {
   const sim::SceneRenderer c(fx.camera, fx.maps, fx.terrain, spec);
   CHECK(cv::countNonZero(cv::Mat(c.render(12.0).image != fa.image).reshape(1)) > 0);
 }
+
+namespace {
+
+// The peak over the frame's member pixels of |Y with smoke - Y without| / Y without, read from
+// the 8-bit images of the same scene rendered with and without the plume (no noise, no gain).
+double contrast_from_images(const sim::SimFrame& with, const sim::SimFrame& without) {
+  cv::Mat1b y_with, y_without;
+  cv::cvtColor(with.image, y_with, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(without.image, y_without, cv::COLOR_BGR2GRAY);
+  double peak = 0;
+  for (int v = 0; v < y_with.rows; ++v)
+    for (int u = 0; u < y_with.cols; ++u)
+      if (with.smoke_mask(v, u) >= 128) {
+        const double y0 = std::max(1.0, double(y_without(v, u)));
+        peak = std::max(peak, std::abs(double(y_with(v, u)) - y0) / y0);
+      }
+  return peak;
+}
+
+}  // namespace
+
+TEST_CASE("the smoke's apparent contrast is the one its pixels show and falls in haze", "[sim]") {
+  const auto& fx = fixture();
+  sim::SceneSpec clear;
+  clear.noise_sigma_dn = 0;
+  const sim::SceneRenderer empty(fx.camera, fx.maps, fx.terrain, clear);
+  CHECK(empty.render(40.0).smoke_contrast == 0.0);
+  clear.plumes = {plume_at(2000)};
+  const sim::SceneRenderer seen(fx.camera, fx.maps, fx.terrain, clear);
+  const sim::SimFrame f = seen.render(40.0);
+  REQUIRE(f.smoke);
+  CHECK(f.smoke_contrast > 0.1);  // bluish white over grass at 2 km, 30 km visibility
+  // Against the frames themselves, to the 8-bit rounding of a luma of 100 DN or more.
+  CHECK(f.smoke_contrast == Approx(contrast_from_images(f, empty.render(40.0))).margin(0.01));
+  // The same plume in a 5-km haze: still smoke (its opacity is the same), much fainter.
+  sim::SceneSpec hazy = clear;
+  hazy.visibility_m = 5000;
+  const sim::SceneRenderer faint(fx.camera, fx.maps, fx.terrain, hazy);
+  hazy.plumes.clear();
+  const sim::SceneRenderer faint_empty(fx.camera, fx.maps, fx.terrain, hazy);
+  const sim::SimFrame g = faint.render(40.0);
+  REQUIRE(g.smoke);
+  CHECK(g.smoke_contrast < 0.5 * f.smoke_contrast);
+  CHECK(g.smoke_contrast > 0.05);
+  CHECK(g.smoke_contrast == Approx(contrast_from_images(g, faint_empty.render(40.0))).margin(0.01));
+}

@@ -23,6 +23,8 @@ struct FrameEntry {
   bool smoke = false;
   std::optional<std::string> mask;  // relative; none for frames without ground truth masks
   std::optional<double> smoke_distance_m;
+  // The smoke's peak apparent contrast (simulated frames, docs/SIMULATOR.md); none where unknown.
+  std::optional<double> smoke_contrast;
 };
 
 // Where the sequence was taken (none for real footage without calibration).

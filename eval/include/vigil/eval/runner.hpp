@@ -18,9 +18,10 @@ struct FrameOutcome {
   std::size_t frame = 0;
   double t_s = 0;
   bool gt_smoke = false;
-  bool alarm = false;    // any alarm region in the frame
-  bool overlap = false;  // an alarm region overlaps the (dilated) ground truth
-  Confusion local;       // fuzzy pixel counts
+  bool alarm = false;                    // any alarm region in the frame
+  bool overlap = false;                  // an alarm region overlaps the (dilated) ground truth
+  std::optional<double> smoke_contrast;  // the dataset's, where known (smoke frames)
+  Confusion local;                       // fuzzy pixel counts
 };
 
 struct SequenceOutcome {

@@ -51,6 +51,10 @@ struct SimFrame {
   cv::Mat1b smoke_mask;                    // membership 0..255
   bool smoke = false;                      // any pixel with membership >= 0.5
   std::optional<double> smoke_distance_m;  // distance of the nearest visible plume's source
+  // The smoke's peak apparent luminance contrast over its member pixels (membership >= 0.5):
+  // |Y with smoke - Y without| / Y without, through the haze, before gain and noise. 0 without
+  // smoke.
+  double smoke_contrast = 0.0;
 };
 
 class SceneRenderer {
