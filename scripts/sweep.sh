@@ -104,6 +104,12 @@ if sweeps m3; then
   # the background may explain.
   export LABEL="m3 shift"
   for r in 0 0.5 0.6 0.7 0.8; do run m3 "shift_share_max=$r"; done
+  # The silhouette gap (twentieth pass): how far above land a region the context calls sky may
+  # end. The grid stops at 24 px, the gap placement links a plume's pieces across; wider gaps
+  # are scored for comparison.
+  export LABEL="m3 silhouette"
+  for g in 3 4 5 6 8 12 16 24; do run m3 "silhouette_gap_px=$g"; done
+  for g in 32 64 1000; do COMPARE=1 run m3 "silhouette_gap_px=$g"; done
   unset LABEL
 fi
 

@@ -110,7 +110,13 @@ struct Method3Params {
   // rises (our choice).
   double min_height_px = 3;
   // Sky candidates must touch land within this many pixels below them (smoke rises from terrain).
-  double silhouette_gap_px = 3;
+  // 3 until the twentieth pass (our choice); the sweep's grid of 3-24 px takes 24 (standard
+  // variant, seeds 1-4: MCC 0.640 at 3, 0.708 at 24; docs/EVALUATION.md). The standard
+  // variant's context from the image takes distant hazy land for sky, and a far plume's faint
+  // base ends above the land it does find. 24 px is the gap placement links a plume's pieces
+  // across (kPlumePieceGapPx); beyond 64 clouds pass. The adaptive variant's sky, from the maps,
+  // is true sky, and its results do not move.
+  double silhouette_gap_px = 24;
   // Water candidates must stand on land: some column's lowest pixel has land within this many
   // pixels below it, as for the sky (our choice): a shore fire's plume is seen against the lake
   // behind it and its faint base is seldom segmented down to the shore. Until the eleventh pass
@@ -189,6 +195,7 @@ struct Method3Params {
     t.add("young_box_slack_px", &young_box_slack_px);
     t.add("young_grown_min", &young_grown_min);
     t.add("min_height_px", &min_height_px);
+    t.add("silhouette_gap_px", &silhouette_gap_px);
     t.add("water_foot_gap_px", &water_foot_gap_px);
     t.add("frozen_steps", &frozen_steps);
     t.add("reject_returns", &reject_returns);

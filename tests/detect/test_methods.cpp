@@ -227,6 +227,26 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   CHECK(run(*on_water_near_shore, 40, 0.65).alarm_frames == 0);
 }
 
+TEST_CASE(
+    "Method 3 standard: a plume in what looks like sky must stand within silhouette_gap_px of land",
+    "[detect][m3]") {
+  // Hazy land that the image's segmentation takes for sky (bluish) down to row kBaseRow + gap,
+  // clear land below: a far plume's faint base, seen against the haze, ends above the land.
+  const auto alarms_on_plume = [](int gap_px, double silhouette_gap_px) {
+    cv::Mat bg = vigil::test::textured_background(kSize);
+    const cv::Rect haze(0, 0, kSize.width, kBaseRow + gap_px);
+    cv::addWeighted(bg(haze), 0.25, cv::Mat(haze.size(), CV_8UC3, cv::Scalar(230, 190, 160)), 0.75,
+                    0, bg(haze));
+    PlumeScene scene;
+    scene.background = bg;
+    scene.opacity = 0.65;
+    return standard_alarms(Method::m3, "silhouette_gap_px", silhouette_gap_px, scene).on_source;
+  };
+  CHECK(alarms_on_plume(0, 3) > 0);    // on the land line: found at any gap
+  CHECK(alarms_on_plume(12, 3) == 0);  // 12 px above it: not at 3 px ...
+  CHECK(alarms_on_plume(12, 24) > 0);  // ... and at 24, the default
+}
+
 TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow does, is no alarm",
           "[detect][m3]") {
   const cv::Mat bg = vigil::test::textured_background(kSize);
