@@ -72,8 +72,49 @@ done
   -Wl,-rpath-link,"$lib" -Wl,-rpath-link,"$sysroot/lib/aarch64-linux-gnu" \
   -Wl,-rpath-link,"$lib/lapack" -Wl,-rpath-link,"$lib/blas" -lopencv_imgproc -lopencv_core
 
-echo "== test_detect on arm64 (qemu-aarch64)"
 # OpenCV's BLAS and LAPACK sit behind Debian's alternatives, which an extracted sysroot lacks.
-qemu-aarch64-static -L "$sysroot" \
-  -E LD_LIBRARY_PATH=/usr/lib/aarch64-linux-gnu/lapack:/usr/lib/aarch64-linux-gnu/blas \
-  "$work/test_detect" "$@"
+on_arm64() {
+  qemu-aarch64-static -L "$sysroot" \
+    -E LD_LIBRARY_PATH=/usr/lib/aarch64-linux-gnu/lapack:/usr/lib/aarch64-linux-gnu/blas \
+    "$work/test_detect" "$@"
+}
+if [ $# -gt 0 ]; then
+  echo "== test_detect on arm64 (qemu-aarch64): $*"
+  on_arm64 "$@"
+  exit
+fi
+# qemu runs one thread: the test cases are dealt round-robin into one shard per core, each run
+# from a list of its names (Catch2's --input-file, whose lines are test specs: the characters
+# special there are escaped).
+shards="$(nproc)"
+echo "== test_detect on arm64 (qemu-aarch64, $shards shards)"
+# (Catch2 2's listing exits with the number of test cases listed.)
+{ on_arm64 --list-test-names-only || true; } | { grep -v '^$' || true; } |
+  sed 's/[][\\,*"]/\\&/g' >"$work/test_names"
+if [ ! -s "$work/test_names" ]; then
+  echo "test_detect on arm64 listed no test case" >&2
+  exit 1
+fi
+listed="$(wc -l <"$work/test_names")"
+[ "$shards" -le "$listed" ] || shards="$listed"
+pids=()
+for ((shard = 0; shard < shards; ++shard)); do
+  awk -v n="$shards" -v k="$shard" '(NR - 1) % n == k' "$work/test_names" >"$work/test_names.$shard"
+  on_arm64 --input-file "$work/test_names.$shard" >"$work/test_log.$shard" 2>&1 &
+  pids+=($!)
+done
+failed=0 ran=0
+for ((shard = 0; shard < shards; ++shard)); do
+  wait "${pids[$shard]}" || failed=1
+  summary="$(grep -E '^(All tests passed|test cases:)' "$work/test_log.$shard" || true)"
+  echo "-- shard $shard: $summary"
+  # "All tests passed (A assertions in N test cases)" or "test cases: N | ..."
+  ran=$((ran + $(echo "$summary" | grep -oE '[0-9]+ test case|test cases: +[0-9]+' |
+    grep -oE '[0-9]+' || echo 0)))
+done
+if [ "$failed" -ne 0 ] || [ "$ran" -ne "$listed" ]; then
+  cat "$work"/test_log.*
+  echo "test_detect on arm64: $ran of $listed test cases ran, failed: $failed" >&2
+  exit 1
+fi
+echo "test_detect on arm64: all $listed test cases passed"
