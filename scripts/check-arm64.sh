@@ -97,6 +97,7 @@ if [ ! -s "$work/test_names" ]; then
 fi
 listed="$(wc -l <"$work/test_names")"
 [ "$shards" -le "$listed" ] || shards="$listed"
+rm -f "$work"/test_names.* "$work"/test_log.*  # an earlier run's shards, which may be more
 pids=()
 for ((shard = 0; shard < shards; ++shard)); do
   awk -v n="$shards" -v k="$shard" '(NR - 1) % n == k' "$work/test_names" >"$work/test_names.$shard"
