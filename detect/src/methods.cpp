@@ -1,4 +1,7 @@
+#include <algorithm>
+#include <iterator>
 #include <stdexcept>
+#include <utility>
 
 #include "methods_internal.hpp"
 
@@ -18,6 +21,36 @@ const char* to_string(Method m) {
 
 const char* to_string(Variant v) {
   return v == Variant::standard ? "standard" : "adaptive";
+}
+
+std::string stage_names(std::uint32_t stages) {
+  static const std::pair<std::uint32_t, const char*> kNames[] = {
+      {stage::motion, "motion"},
+      {stage::energy, "energy"},
+      {stage::chroma, "chroma"},
+      {stage::flicker, "flicker"},
+      {stage::convex, "convex"},
+      {stage::vote, "vote"},
+      {stage::context, "context"},
+      {stage::dynamics, "dynamics"},
+      {stage::blue, "blue"},
+      {stage::persistence, "persistence"},
+      {stage::bin_growth, "bin_growth"},
+      {stage::components, "components"},
+      {stage::min_area, "min_area"},
+      {stage::growth, "growth"},
+      {stage::fri, "fri"},
+      {stage::confirmed, "confirmed"}};
+  std::string out;
+  for (int bit = 0; bit < 32; ++bit) {
+    const std::uint32_t flag = 1u << bit;
+    if (!(stages & flag)) continue;
+    const auto* named = std::find_if(std::begin(kNames), std::end(kNames),
+                                     [&](const auto& n) { return n.first == flag; });
+    if (!out.empty()) out += '|';
+    out += named != std::end(kNames) ? std::string(named->second) : "bit" + std::to_string(bit);
+  }
+  return out;
 }
 
 Method parse_method(const std::string& name) {

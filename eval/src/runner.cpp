@@ -1,11 +1,14 @@
 #include "vigil/eval/runner.hpp"
 
+#include "vigil/detect/methods.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <ostream>
 
 namespace vigil::eval {
 namespace {
@@ -16,6 +19,20 @@ void add_placement_errors(const detect::FrameResult& result, const cv::Mat1b& ne
   for (const auto& r : result.regions)
     if (r.alarm && r.ground_px && cv::countNonZero(near_smoke(r.bbox) & r.mask) > 0)
       errors.push_back(std::abs(r.ground_distance_m - source_distance_m) / source_distance_m);
+}
+
+// One row per region of a frame (RunOptions::region_trace). near_smoke: the dilated ground truth,
+// empty where the frame has smoke but no mask (its on_smoke_px is left empty).
+void write_region_rows(std::ostream& csv, std::size_t frame, double t_s,
+                       const detect::FrameResult& result, const cv::Mat1b& near_smoke) {
+  for (const auto& r : result.regions) {
+    csv << frame << "," << t_s << "," << r.track_id << "," << r.bbox.x << "," << r.bbox.y << ","
+        << r.bbox.width << "," << r.bbox.height << "," << r.pixel_count << ",";
+    if (!near_smoke.empty()) csv << cv::countNonZero(near_smoke(r.bbox) & r.mask);
+    csv << "," << int(r.alarm) << "," << detect::stage_names(r.stages_passed) << ","
+        << r.area_min_m2 << "," << r.distance_median_m << "," << r.ground_distance_m << ","
+        << r.foot_fri << "," << r.score << "\n";
+  }
 }
 
 }  // namespace
@@ -42,12 +59,17 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
       SequenceOutcome seq;
       seq.id = d.sequence_id;
       std::optional<std::filesystem::path> out_dir;
-      std::ofstream csv;
+      std::ofstream csv, regions_csv;
       if (options.report_dir) {
         out_dir = *options.report_dir / (method + "-" + variant) / d.sequence_id;
         std::filesystem::create_directories(*out_dir / "masks");
         csv.open(*out_dir / "frames.csv");
         csv << "frame,file,t_s,gt_smoke,alarm,overlap,tp,fp,tn,fn\n";
+        if (options.region_trace) {
+          regions_csv.open(*out_dir / "regions.csv");
+          regions_csv << "frame,t_s,track,x,y,width,height,pixels,on_smoke_px,alarm,stages,"
+                         "area_min_m2,distance_median_m,ground_distance_m,foot_fri,score\n";
+        }
       }
       for (std::size_t k = 0; k < d.frames.size(); ++k) {
         const FrameEntry& f = d.frames[k];
@@ -75,12 +97,15 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         o.gt_smoke = f.smoke;
         o.smoke_contrast = f.smoke_contrast;
         o.alarm = cv::countNonZero(detection) > 0;
+        const bool tracing = regions_csv.is_open();
+        cv::Mat1b near_smoke;  // the dilated truth, where it is read
+        if ((f.smoke && o.alarm && f.mask) || (tracing && (f.mask || !f.smoke)))
+          cv::dilate(truth >= 128, near_smoke, kernel);
+        if (tracing) write_region_rows(regions_csv, k, f.t_s, result, near_smoke);
         if (f.smoke && o.alarm) {
           if (!f.mask) {
             o.overlap = true;  // no mask to place the smoke: any alarm counts
           } else {
-            cv::Mat1b near_smoke;
-            cv::dilate(truth >= 128, near_smoke, kernel);
             o.overlap = cv::countNonZero(near_smoke & detection) > 0;
             if (f.smoke_distance_m)
               add_placement_errors(result, near_smoke, *f.smoke_distance_m, seq.placement_errors);

@@ -228,6 +228,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
   std::vector<eval::RunOutcome> runs;
   eval::RunOptions options;
   options.report_dir = args.out_dir;
+  options.region_trace = args.trace_regions;
   for (const auto& spec : specs) {
     const eval::DetectorFactory factory =
         [&](const eval::Dataset& d) -> std::unique_ptr<detect::Detector> {

@@ -137,6 +137,9 @@ int main(int argc, char** argv) {
                "also run the adaptive variant with each adaptation alone");
   ev->add_flag("--stabilise,!--no-stabilise", eval_args.stabilise,
                "mast-shake compensation before every detector, both variants (default on)");
+  ev->add_flag("--trace-regions", eval_args.trace_regions,
+               "also write every region of every frame with the stages it passed "
+               "(<out>/<method>-<variant>/<sequence>/regions.csv)");
 
   SimArgs sim_args;
   auto* sm =

@@ -5,9 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 #include "expect_error.hpp"
 #include "test_support.hpp"
+#include "vigil/detect/methods.hpp"
 #include "vigil/eval/runner.hpp"
 
 using namespace vigil::eval;
@@ -97,6 +100,7 @@ class PlacedAlarms : public vigil::detect::Detector {
       r.alarm = alarm;
       r.ground_px = cv::Point(box.x, box.y + box.height - 1);
       r.ground_distance_m = ground_distance_m;
+      r.stages_passed = alarm ? vigil::detect::stage::motion | vigil::detect::stage::fri : 0;
       return r;
     };
     out.regions = {region({30, 22, 5, 5}, true, 1100), region({28, 20, 4, 4}, false, 9000),
@@ -281,6 +285,76 @@ TEST_CASE("the report places the alarms and bands the sequences by distance", "[
   CHECK_THAT(text, Catch::Contains("| placed - standard | 3 | 0.267 | 0.333 |"));
 }
 
+namespace {
+
+// The rows of a CSV file, each split at its commas (the header first).
+std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells(1);
+    for (char ch : line)
+      if (ch == ',')
+        cells.emplace_back();
+      else
+        cells.back() += ch;
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the region trace lists every region with its stages and its share of the smoke",
+          "[runner]") {
+  vigil::test::TempDir dir;
+  const DetectorFactory placed = [](const Dataset&) { return std::make_unique<PlacedAlarms>(); };
+  RunOptions options;
+  options.report_dir = dir.path() / "report";
+  options.region_trace = true;
+  run_evaluation({smoke_sequence(dir.path() / "s"), quiet_sequence(dir.path() / "q")}, "placed",
+                 "standard", placed, options);
+  const auto rows = csv_rows(dir.path() / "report/placed-standard/smoke/regions.csv");
+  REQUIRE(rows.size() == 1 + 3 * 3);  // the header, then 3 regions in each of frames 3-5
+  CHECK(rows[0][0] == "frame");
+  CHECK(rows[0][8] == "on_smoke_px");
+  CHECK(rows[0][10] == "stages");
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    REQUIRE(rows[i].size() == rows[0].size());
+  // Frame 3, the blob of radius 5 at (32, 24), dilated by 5 px: the alarm on it lies wholly on the
+  // smoke (25 px), the region beside it too (16 px), the alarm in the corner not at all.
+  CHECK(rows[1][0] == "3");
+  CHECK(rows[1][7] == "25");
+  CHECK(rows[1][8] == "25");
+  CHECK(rows[1][9] == "1");
+  CHECK(rows[1][10] == "motion|fri");
+  CHECK(rows[2][8] == "16");
+  CHECK(rows[2][9] == "0");
+  CHECK(rows[2][10].empty());
+  CHECK(rows[3][3] == "0");  // x of the corner alarm
+  CHECK(rows[3][8] == "0");
+  CHECK(rows[3][9] == "1");
+  CHECK(std::stod(rows[1][13]) == 1100);  // ground_distance_m
+  // The quiet sequence has no mask and no smoke: its regions lie on no smoke.
+  const auto quiet = csv_rows(dir.path() / "report/placed-standard/quiet/regions.csv");
+  REQUIRE(quiet.size() == 1 + 3);
+  CHECK(quiet[1][8] == "0");
+  // Without the option no trace is written.
+  RunOptions plain;
+  plain.report_dir = dir.path() / "plain";
+  run_evaluation({smoke_sequence(dir.path() / "s")}, "placed", "standard", placed, plain);
+  CHECK(fs::exists(dir.path() / "plain/placed-standard/smoke/frames.csv"));
+  CHECK_FALSE(fs::exists(dir.path() / "plain/placed-standard/smoke/regions.csv"));
+}
+
+TEST_CASE("stage names follow the bits and name the unknown ones by number", "[runner]") {
+  namespace stage = vigil::detect::stage;
+  CHECK(vigil::detect::stage_names(0).empty());
+  CHECK(vigil::detect::stage_names(stage::motion | stage::dynamics | stage::confirmed) ==
+        "motion|dynamics|confirmed");
+  CHECK(vigil::detect::stage_names(stage::min_area | (1u << 12)) == "bit12|min_area");
+}
+
 TEST_CASE("a report without images with smoke still draws its graphs", "[runner]") {
   vigil::test::TempDir dir;
   const RunOutcome run =
@@ -310,6 +384,18 @@ TEST_CASE("vigil dataset import and vigil eval with the floor", "[eval][cli]") {
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.output, Catch::Contains("floor standard: cd 0.667 fa 0.000"));
   CHECK(fs::exists(dir.path() / "r/summary.json"));
+  CHECK(fs::exists(dir.path() / "r/floor-standard/smoke/frames.csv"));
+  CHECK_FALSE(fs::exists(dir.path() / "r/floor-standard/smoke/regions.csv"));
+  const auto traced = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method floor --variant standard --trace-regions --out " + (dir.path() / "rt").string());
+  REQUIRE(traced.exit_code == 0);
+  // The floor's alarms on the blob of frames 3 and 4 (it stands still in frame 5).
+  const auto regions = csv_rows(dir.path() / "rt/floor-standard/smoke/regions.csv");
+  REQUIRE(regions.size() >= 3);
+  CHECK(regions[1][0] == "3");
+  CHECK(regions[1][9] == "1");
+  CHECK(std::stoi(regions[1][8]) > 0);
   const auto m1 =
       vigil::test::run_command(vigil + " eval --dataset " + (dir.path() / "suite").string() +
                                " --method m1 --out " + (dir.path() / "r2").string());

@@ -43,6 +43,10 @@ inline constexpr std::uint32_t fri = 1u << 18;
 inline constexpr std::uint32_t confirmed = 1u << 19;  // passed for enough consecutive frames
 }  // namespace stage
 
+// The names of the stage:: bits set in stages, in bit order, joined by '|' ("motion|energy|fri");
+// empty for none. Bits without a stage are named by their number ("bit12").
+std::string stage_names(std::uint32_t stages);
+
 struct DetectorConfig {
   Method method = Method::m3;
   Variant variant = Variant::adaptive;

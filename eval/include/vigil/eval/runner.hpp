@@ -57,6 +57,10 @@ struct RunOptions {
   // Where to write <method>-<variant>/<sequence>/frames.csv and the detection masks; none =
   // nowhere.
   std::optional<std::filesystem::path> report_dir;
+  // Also write <method>-<variant>/<sequence>/regions.csv there: every region the detector returned
+  // in every frame, with the stages it passed and how much of it lies on the smoke (what a
+  // researcher reads to see which clue held an alarm back).
+  bool region_trace = false;
 };
 
 using DetectorFactory = std::function<std::unique_ptr<detect::Detector>(const Dataset&)>;

@@ -77,8 +77,9 @@ struct EvalArgs {
   // Which adaptations the adaptive variant applies: "all", or a comma list of motion_threshold,
   // blur, min_area, growth, fri.
   std::string adaptations = "all";
-  bool ablation = false;  // also run the adaptive variant with each adaptation alone
-  bool stabilise = true;  // mast-shake compensation before every detector (both variants)
+  bool ablation = false;       // also run the adaptive variant with each adaptation alone
+  bool stabilise = true;       // mast-shake compensation before every detector (both variants)
+  bool trace_regions = false;  // also write every region of every frame (regions.csv)
 };
 int evaluate(const EvalArgs& args, std::ostream& out);
 
