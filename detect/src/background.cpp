@@ -60,7 +60,7 @@ void box_sums(const float* a, const float* b, int cols, int radius, float* sums_
     }
   };
   one_at_a_time(std::min(radius, cols));  // the box cut at the row's start
-  // The unrolled paths, by radius: the widths the sweep tries (thin_width_px 7 to 13).
+  // The unrolled paths, by radius: the widths the sweep tries (thin_width_px 7 to 21).
   using Inside = int (*)(const float*, const float*, int, int, float*, float*);
   constexpr Inside kInside[] = {nullptr,
                                 nullptr,
@@ -68,7 +68,11 @@ void box_sums(const float* a, const float* b, int cols, int radius, float* sums_
                                 box_sums_inside<3>,
                                 box_sums_inside<4>,
                                 box_sums_inside<5>,
-                                box_sums_inside<6>};
+                                box_sums_inside<6>,
+                                box_sums_inside<7>,
+                                box_sums_inside<8>,
+                                box_sums_inside<9>,
+                                box_sums_inside<10>};
   if (radius < int(std::size(kInside)) && kInside[radius])
     x = kInside[radius](a, b, x, cols, sums_a, sums_b);
   one_at_a_time(cols);

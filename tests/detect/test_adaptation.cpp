@@ -155,7 +155,7 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   const cv::Size size(103, 7);
   CollinsParams p;
   p.rise_max = GENERATE(0.0, 2.0);
-  p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 15.0);  // 15: a box width without its own path
+  p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 17.0, 23.0, 31.0);  // 23, 31: without their own path
   CAPTURE(p.rise_max, p.thin_width_px);
   CollinsBackground background(p);
   // H, the thin-change test's threshold, is kept in 1/256 of a grey level.
@@ -170,6 +170,8 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
                       float(p.t_max_grey));
   };
   int thin_only = 0;  // pixels found by the thin-change test alone
+  int ties = 0;  // pixels within kTieGrey of a threshold that the code and the reference part on
+  constexpr float kTieGrey = 0.01f;
   for (int k = 0; k < 25; ++k) {
     cv::Mat1b frame(size);
     rng.fill(frame, cv::RNG::UNIFORM, 90, 110);
@@ -186,27 +188,43 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
     for (int v = 0; v < size.height; ++v) {
       std::vector<float> h(std::size_t(size.width), 0.0f);
       if (p.thin_width_px > 0) {
-        // h: I - B less its mean over the box's pixels not foreground to the first test.
+        // h: I - B less its mean over the box's pixels not foreground to the first test, summed
+        // in float as the code sums (the centre, then its neighbours from left to right), so
+        // that a wide box's rounding cannot tip a pixel at its threshold.
         const int radius = int(p.thin_width_px) / 2;
-        const auto d = [&](int x) { return frame(v, x) - gain * ref_b(v, x); };
+        const auto d = [&](int x) { return float(frame(v, x)) - gain * ref_b(v, x); };
+        const auto background = [&](int x) { return std::abs(d(x)) <= ref_t(v, x) * scale(v, x); };
         for (int u = 0; u < size.width; ++u) {
-          double sum = 0;
-          int n = 0;
+          float sum = background(u) ? d(u) : 0.0f, n = background(u) ? 1.0f : 0.0f;
           for (int x = std::max(0, u - radius); x <= std::min(size.width - 1, u + radius); ++x)
-            if (std::abs(d(x)) <= ref_t(v, x) * scale(v, x)) {
+            if (x != u && background(x)) {
               sum += d(x);
-              ++n;
+              n += 1.0f;
             }
-          h[u] = n > 0 ? float(d(u) - sum / n) : 0.0f;
+          h[u] = n > 0 ? d(u) - sum / n : 0.0f;
         }
       }
       for (int u = 0; u < size.width; ++u) {
         const float i = frame(v, u), b = gain * ref_b(v, u), t = ref_t(v, u) * scale(v, u);
         const bool moving = std::abs(i - prev(v, u)) > t && std::abs(i - prev2(v, u)) > t;
-        const bool is_fg = std::abs(i - b) > t;
-        const bool thin_fg = p.thin_width_px > 0 && std::abs(h[u]) > ref_h(v, u) * scale(v, u);
-        INFO("frame " << k << " pixel " << u << "," << v);
-        REQUIRE((fg(v, u) == 255) == (is_fg || thin_fg));
+        bool is_fg = std::abs(i - b) > t;
+        bool thin_fg = p.thin_width_px > 0 && std::abs(h[u]) > ref_h(v, u) * scale(v, u);
+        // The reference's background agrees with the code's to 1e-3 grey, not to the bit: a pixel
+        // that close to a threshold may fall either way, and there the reference follows the
+        // code (counted, and few).
+        const bool fg_now = fg(v, u) == 255;
+        if (fg_now != (is_fg || thin_fg)) {
+          INFO("frame " << k << " pixel " << u << "," << v << ": |I - B| " << std::abs(i - b)
+                        << " against " << t << ", |h| " << std::abs(h[u]) << " against "
+                        << ref_h(v, u) * scale(v, u));
+          const bool tie_first = std::abs(std::abs(i - b) - t) < kTieGrey;
+          const bool tie_thin = p.thin_width_px > 0 &&
+                                std::abs(std::abs(h[u]) - ref_h(v, u) * scale(v, u)) < kTieGrey;
+          REQUIRE((tie_first || tie_thin));
+          (tie_thin ? thin_fg : is_fg) = fg_now;
+          REQUIRE(fg_now == (is_fg || thin_fg));
+          ++ties;
+        }
         thin_only += thin_fg && !is_fg;
         ref_b(v, u) =
             moving ? b
@@ -222,6 +240,7 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   }
   CHECK(cv::countNonZero(fg) > 0);
   if (p.thin_width_px > 0) CHECK(thin_only > 0);
+  CHECK(ties <= 3);  // of 17 304 pixel updates
 }
 
 TEST_CASE("the distance blur attenuates near horizontal jitter and keeps a rising plume",
