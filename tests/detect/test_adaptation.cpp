@@ -189,8 +189,8 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
       std::vector<float> h(std::size_t(size.width), 0.0f);
       if (p.thin_width_px > 0) {
         // h: I - B less its mean over the box's pixels not foreground to the first test, summed
-        // in float as the code sums (the centre, then its neighbours from left to right), so
-        // that a wide box's rounding cannot tip a pixel at its threshold.
+        // in float in the code's order (the centre, then its neighbours from left to right), so
+        // that a wide box rounds as the code's does.
         const int radius = int(p.thin_width_px) / 2;
         const auto d = [&](int x) { return float(frame(v, x)) - gain * ref_b(v, x); };
         const auto background = [&](int x) { return std::abs(d(x)) <= ref_t(v, x) * scale(v, x); };
