@@ -98,8 +98,11 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         o.smoke_contrast = f.smoke_contrast;
         o.alarm = cv::countNonZero(detection) > 0;
         const bool tracing = regions_csv.is_open();
-        cv::Mat1b near_smoke;  // the dilated truth, where it is read
-        if ((f.smoke && o.alarm && f.mask) || (tracing && (f.mask || !f.smoke)))
+        // The dilated truth, where the frame's truth is known (a mask, or no smoke) and read: to
+        // score an alarm on the smoke, or for the trace.
+        const bool truth_known = f.mask || !f.smoke;
+        cv::Mat1b near_smoke;
+        if (truth_known && (tracing || (f.smoke && o.alarm)))
           cv::dilate(truth >= 128, near_smoke, kernel);
         if (tracing) write_region_rows(regions_csv, k, f.t_s, result, near_smoke);
         if (f.smoke && o.alarm) {
