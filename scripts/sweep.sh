@@ -85,12 +85,13 @@ if sweeps m3; then
   done
   for e in 2.5 4 100; do COMPARE=1 run m3 "energy_ratio_max=$e"; done
   # The thin-change test (fifteenth pass), a grid of its own: off; the limit on its threshold's
-  # rise at a 7-px box; the box at the best limit. For comparison: the rise limit on the first
-  # test's threshold instead (rise_max), with the thin-change test off.
+  # rise at a 7-px box; the box at the best limit, 9-21 px (to 13 px until the twenty-third
+  # pass). For comparison: the rise limit on the first test's threshold instead (rise_max), with
+  # the thin-change test off.
   export LABEL="m3 thin-change"
   run m3 thin_width_px=0
   for r in 1.1 1.25 1.5 2; do run m3 thin_width_px=7 "thin_rise_max=$r"; done
-  for w in 9 11 13; do run m3 "thin_width_px=$w" thin_rise_max=1.25; done
+  for w in 9 11 13 15 17 19 21; do run m3 "thin_width_px=$w" thin_rise_max=1.25; done
   for r in 2 2.5; do COMPARE=1 run m3 thin_width_px=0 "rise_max=$r"; done
   # The surround test (sixteenth pass), a grid of its own: off, then the share of the region's
   # lift that the ring around it may change by.

@@ -30,8 +30,9 @@ struct Method3Params {
   // or two a frame, which Collins' threshold outruns (seed 3's smoke14: 9.8 km, 2 px wide). In
   // the change less its mean over a 9-px row box the slow changes of wide areas cancel, and a
   // threshold whose rise is limited to 1.25x itself per update cannot outrun the column. Box and
-  // limit from the sweep pooled over seeds 1-4, the box 9 px where the tie-break would take 13,
-  // which doubles the false alarms (docs/EVALUATION.md); limiting the rise of the first test's
+  // limit from the sweep pooled over seeds 1-4, the box 9 px where the tie-break would take 19
+  // (13 when the grid stopped there), which adds glitter along a shore and far more false alarms
+  // (docs/EVALUATION.md); limiting the rise of the first test's
   // threshold instead finds as much smoke and raises an alarm in 1 frame of 7 without smoke
   // (cloud shadows leaving the far land, haze thinning).
   CollinsParams background{.alpha = 0.95,
