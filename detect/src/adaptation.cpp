@@ -139,7 +139,11 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   // The min-area rule reads the edges of the maps too (candidates_by_area).
   const bool edges_needed = switches.motion_threshold || switches.min_area;
   if (maps.empty() || !(edges_needed || blur)) return out;
-  if (switches.motion_threshold) out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
+  cv::Mat1b far_ground;
+  if (switches.motion_threshold) {
+    out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
+    far_ground = cv::Mat1b(frame_size, std::uint8_t(0));
+  }
   if (blur) out.blur_radius_px = cv::Mat1b(frame_size, std::uint8_t(0));
   std::vector<float> ground;
   for (int v = 0; v < frame_size.height; ++v)
@@ -178,6 +182,7 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
         double g = std::clamp(1.0 - 2.0 * (log_distance(v, u) - log_min) / log_span, -1.0, 1.0);
         if (edges(v, u)) g = std::max(g, 0.0);
         out.threshold_scale(v, u) = float(1.0 + paper::kThresholdScaleMax * g);
+        if (has_ground(c) && d >= params.far_thin_box_from_m) far_ground(v, u) = 255;
       }
       if (blur && has_ground(c)) {
         // A.5.2: length L = clamp(round(L_max D_ref / D), 1, L_max); radius (L - 1) / 2.
@@ -186,6 +191,7 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
       }
     }
   out.blur_active = blur && cv::countNonZero(out.blur_radius_px) > 0;
+  if (switches.motion_threshold) out.far_ground = column_runs(far_ground);
   return out;
 }
 

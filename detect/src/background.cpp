@@ -89,6 +89,11 @@ void add_parameters(ParamTable& table, CollinsParams& params) {
   table.add("thin_rise_max", &params.thin_rise_max);
 }
 
+void CollinsBackground::set_wide_box(ColumnRuns wide, double wide_px) {
+  wide_ = std::move(wide);
+  wide_radius_ = std::max(int(wide_px) / 2, 0);
+}
+
 void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale,
                               cv::Mat1b& foreground) {
   foreground.create(luma.size());
@@ -106,6 +111,7 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
   const float gain =
       params_.gain_compensation && mean_bg > 1.0 ? float(cv::mean(luma)[0] / mean_bg) : 1.0f;
   if (!threshold_scale.empty()) CV_Assert(threshold_scale.size() == luma.size());
+  if (!wide_.empty()) CV_Assert(int(wide_.size()) == luma.rows);
   ones_.resize(std::size_t(luma.cols), 1.0f);  // the scale of every row when none is given
   if (thin)
     apply_rows<true>(luma, threshold_scale, gain, foreground);
@@ -114,7 +120,7 @@ void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_
 }
 
 void CollinsBackground::thin_change_row(const std::uint8_t* in, const float* bg, const float* th,
-                                        const float* scale, float gain, int cols) {
+                                        const float* scale, float gain, int v, int cols) {
   // h = (I - B) minus its mean over the box's pixels that are not foreground to |I - B| > T
   // (the box cut at the row's ends): their background is held, their I - B is no measure of
   // what the neighbourhood does. A box of foreground only gives h = 0: the first test has it.
@@ -157,6 +163,17 @@ void CollinsBackground::thin_change_row(const std::uint8_t* in, const float* bg,
   float* __restrict sums = box_sum_.data();
   float* __restrict counts = box_count_.data();
   box_sums(masked, flag, cols, radius, sums, counts);
+  if (!wide_.empty() && !wide_[std::size_t(v)].empty()) {
+    wide_sum_.resize(n);
+    wide_count_.resize(n);
+    box_sums(masked, flag, cols, std::min(wide_radius_, cols - 1), wide_sum_.data(),
+             wide_count_.data());
+    for (const cv::Range& run : wide_[std::size_t(v)])
+      for (int u = run.start; u < std::min(run.end, cols); ++u) {
+        sums[u] = wide_sum_[std::size_t(u)];
+        counts[u] = wide_count_[std::size_t(u)];
+      }
+  }
   // h: I - B less the box's mean; 0 where the box holds no background pixel.
   int x = 0;
 #if CV_SIMD128
@@ -193,7 +210,7 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
     const float* __restrict h = nullptr;
     std::uint16_t* __restrict thin_th = nullptr;
     if constexpr (kThin) {
-      thin_change_row(in, bg, th, scale, gain, luma.cols);
+      thin_change_row(in, bg, th, scale, gain, v, luma.cols);
       h = thin_row_.data();
       thin_th = thin_threshold_.ptr<std::uint16_t>(v);
     }

@@ -7,6 +7,24 @@
 
 namespace vigil::detect {
 
+ColumnRuns column_runs(const cv::Mat1b& mask) {
+  ColumnRuns runs(std::size_t(mask.rows));
+  for (int v = 0; v < mask.rows; ++v) {
+    const std::uint8_t* row = mask.ptr(v);
+    for (int u = 0; u < mask.cols;) {
+      if (!row[u]) {
+        ++u;
+        continue;
+      }
+      const int start = u;
+      while (u < mask.cols && row[u])
+        ++u;
+      runs[std::size_t(v)].emplace_back(start, u);
+    }
+  }
+  return runs;
+}
+
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch) {
   // Whole-plane operations (SIMD in OpenCV) into buffers kept from frame to frame: fresh 1080p

@@ -228,6 +228,10 @@ class Method3 final : public MethodBase {
                            : c == pixel_class::water ? kWater
                                                      : kSky;
         }
+      // The motion adaptation widens the thin-change box where the ground is far
+      // (AdaptationParams::far_thin_box_px).
+      if (!parameter_maps().far_ground.empty())
+        background_.set_wide_box(parameter_maps().far_ground, adaptation_params().far_thin_box_px);
     }
   }
 

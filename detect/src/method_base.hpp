@@ -78,6 +78,8 @@ class MethodBase : public Detector {
   bool adaptive() const { return adaptive_; }
   const SceneMaps& maps() const { return maps_; }
   const cv::Mat1f& threshold_scale() const { return parameter_maps_.threshold_scale; }
+  const ParameterMaps& parameter_maps() const { return parameter_maps_; }
+  const AdaptationParams& adaptation_params() const { return config_.adaptation_params; }
 
  private:
   void start(cv::Size frame_size);

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "expect_error.hpp"
 #include "scenes.hpp"
@@ -60,6 +61,32 @@ TEST_CASE("the motion threshold: the same weak motion is found far and not near"
   const cv::Mat1b same = foreground_after_step(size, cv::Mat1f(), 3.0, false);
   CHECK(cv::countNonZero(same) == 0);  // 3 grey is not above T = 3 anywhere
   CHECK(cv::countNonZero(foreground_after_step(size, cv::Mat1f(), 4.0, false)) == size.area());
+}
+
+TEST_CASE("the motion adaptation marks the far ground where the thin-change box is wide",
+          "[detect]") {
+  const cv::Size size(100, 20);
+  auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right
+  maps.pixel_class.rowRange(0, 5).setTo(pixel_class::sky);
+  maps.distance_m.rowRange(0, 5).setTo(std::numeric_limits<float>::quiet_NaN());
+  AdaptationParams from_8_km;
+  from_8_km.far_thin_box_from_m = 8000;
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, from_8_km, true);
+  // Column u lies at 1000 + 9000 u / 99 m: 8 km from u = 77 on; the sky is not far ground.
+  REQUIRE(p.far_ground.size() == 20);
+  for (int v = 0; v < 20; ++v) {
+    CAPTURE(v);
+    const auto& runs = p.far_ground[std::size_t(v)];
+    if (v < 5) {
+      CHECK(runs.empty());
+    } else {
+      REQUIRE(runs.size() == 1);
+      CHECK(runs[0] == cv::Range(77, 100));
+    }
+  }
+  // The default, 10 km: the last column only.
+  CHECK(build_parameter_maps(maps, size, {}, {}, true).far_ground[10][0] == cv::Range(99, 100));
+  CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true).far_ground.empty());
 }
 
 TEST_CASE("the motion threshold is not lowered next to a skyline or a crest in front of far land",
@@ -148,6 +175,40 @@ TEST_CASE("Collins' threshold outruns a slow brightening, the rise-limited one d
   CHECK(foreground_frames(2) >= 200);
 }
 
+TEST_CASE("the thin-change test's wide box finds a column wider than the base box", "[detect]") {
+  // Method 3's background and thin-change test; a 15-px column brightens by 1.2 grey a frame for
+  // 15 frames (a far plume wider than the 9-px box), then stays. Its centre's 9-px box lies
+  // inside it, so there its change cancels in the box's mean; a 19-px box reaches past its
+  // edges. The wide box applies where its runs say (ParameterMaps::far_ground).
+  // centre: the 3 px whose 9-px boxes stay 2 px inside the column.
+  const cv::Rect column(40, 1, 15, 4), centre(46, 1, 3, 4);
+  const auto centre_pixel_frames = [&](bool wide) {
+    CollinsParams p{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};
+    p.thin_width_px = 9;
+    p.thin_rise_max = 1.25;
+    CollinsBackground background(p);
+    if (wide) {
+      cv::Mat1b far(6, 103, std::uint8_t(0));
+      far(cv::Rect(30, 0, 40, 6)).setTo(255);
+      background.set_wide_box(column_runs(far), 19);
+    }
+    cv::RNG rng(5);
+    cv::Mat1b fg;
+    int pixel_frames = 0;
+    for (int k = 0; k < 120; ++k) {
+      cv::Mat1b frame(6, 103);
+      rng.fill(frame, cv::RNG::UNIFORM, 97, 104);
+      frame(column) += int(std::lround(1.2 * std::clamp(k - 60, 0, 15)));
+      background.apply(frame, cv::Mat1f(), fg);
+      if (k > 60) pixel_frames += cv::countNonZero(fg(centre));
+    }
+    return pixel_frames;
+  };
+  // Of the centre's 12 pixels over 59 frames.
+  CHECK(centre_pixel_frames(false) == 0);
+  CHECK(centre_pixel_frames(true) >= 20);
+}
+
 TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "[detect]") {
   // A reference written from ALGORITHMS.md A.1 (with the exposure gain, and the optional limit
   // on the threshold's rise and thin-change test), on an odd width so that both the
@@ -156,8 +217,15 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   CollinsParams p;
   p.rise_max = GENERATE(0.0, 2.0);
   p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 17.0, 23.0, 31.0);  // 23, 31: without their own path
-  CAPTURE(p.rise_max, p.thin_width_px);
+  // With a wide box of 19 px on the right half of rows 0-3 (ParameterMaps::far_ground).
+  const bool with_wide_box = GENERATE(false, true);
+  CAPTURE(p.rise_max, p.thin_width_px, with_wide_box);
   CollinsBackground background(p);
+  cv::Mat1b wide(size, std::uint8_t(0));
+  if (with_wide_box) {
+    wide(cv::Rect(50, 0, 53, 4)).setTo(255);
+    background.set_wide_box(column_runs(wide), 19);
+  }
   // H, the thin-change test's threshold, is kept in 1/256 of a grey level.
   const auto fixed = [](float grey) { return std::nearbyint(grey * 256.0f) / 256.0f; };
   cv::Mat1f ref_b, ref_t(size, float(p.t0_grey)), ref_h(size, fixed(float(p.t0_grey))), scale(size);
@@ -191,10 +259,10 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
         // h: I - B less its mean over the box's pixels not foreground to the first test, summed
         // in float in the code's order (the centre, then its neighbours from left to right), so
         // that a wide box rounds as the code's does.
-        const int radius = int(p.thin_width_px) / 2;
         const auto d = [&](int x) { return float(frame(v, x)) - gain * ref_b(v, x); };
         const auto background = [&](int x) { return std::abs(d(x)) <= ref_t(v, x) * scale(v, x); };
         for (int u = 0; u < size.width; ++u) {
+          const int radius = wide(v, u) ? 19 / 2 : int(p.thin_width_px) / 2;
           float sum = background(u) ? d(u) : 0.0f, n = background(u) ? 1.0f : 0.0f;
           for (int x = std::max(0, u - radius); x <= std::min(size.width - 1, u + radius); ++x)
             if (x != u && background(x)) {

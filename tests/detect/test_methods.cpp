@@ -755,7 +755,8 @@ cv::Mat whitened(const cv::Mat& bg, const cv::Mat1f& alpha, const cv::Mat1f& sha
 // growing upwards from row kBaseRow by 1 px every 2 s from 6 px, its opacity coming up over
 // `ramp_frames` frames to 0.4 of a bluish white. With `broad`, a soft-edged 150 x 24-px band
 // instead, brightening the same way: a cloud shadow leaving the land, or haze thinning.
-cv::Mat slow_brightening_frame(const cv::Mat& bg, int k, int ramp_frames, bool broad) {
+cv::Mat slow_brightening_frame(const cv::Mat& bg, int k, int ramp_frames, bool broad,
+                               int column_width_px = 2) {
   if (k < 10) return vigil::test::with_noise(bg, k);
   const float opacity = 0.8f * std::min(1.0f, float(k - 10) / float(ramp_frames));
   cv::Mat1f alpha(bg.size(), 0.0f);
@@ -764,7 +765,8 @@ cv::Mat slow_brightening_frame(const cv::Mat& bg, int k, int ramp_frames, bool b
     cv::GaussianBlur(alpha, alpha, cv::Size(0, 0), 4.0);
   } else {
     for (int h = 0; h < 20; ++h)  // thinning upwards: as it thickens, its visible top rises
-      alpha(cv::Rect(kSource.x, kBaseRow - 1 - h, 2, 1)).setTo(opacity * (1 - h / 20.0f));
+      alpha(cv::Rect(kSource.x, kBaseRow - 1 - h, column_width_px, 1))
+          .setTo(opacity * (1 - h / 20.0f));
   }
   return vigil::test::with_noise(whitened(bg, alpha), k);
 }
@@ -794,6 +796,28 @@ TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens
     CHECK(alarms(9, ramp_frames, true) == 0);
     CHECK(alarms(0, ramp_frames, true, 2) >= 40);
   }
+}
+
+TEST_CASE("Method 3 adaptive: the thin-change box widens where the ground is far",
+          "[detect][adaptive]") {
+  // The column above, 15 px wide: wider than the 9-px box, so that its change cancels in the
+  // box's mean but at its edges. With the motion adaptation alone, on maps of ground 10-12 km
+  // away the 19-px box applies (AdaptationParams::far_thin_box_px); on ground 1-2 km away it
+  // does not. The threshold's +-10 % spans the view alike on both maps.
+  const cv::Mat bg = hazy_background(0.3, cv::Scalar(165, 170, 160));
+  AdaptationSwitches motion_only = AdaptationSwitches::none();
+  motion_only.motion_threshold = true;
+  const auto alarm_pixels = [&](double near_m, double far_m) {  // summed over the frames
+    auto d =
+        make(Method::m3, Variant::adaptive, flat_maps(kSize, 2.0, 0.6, near_m, far_m), motion_only);
+    int n = 0;
+    for (int k = 0; k < 90; ++k)
+      for (const auto& r : d->process(slow_brightening_frame(bg, k, 35, false, 15), k).regions)
+        if (r.alarm) n += r.pixel_count;
+    return n;
+  };
+  // The alarm covers the column, not only its edges: 9154 against 4889 pixels when written.
+  CHECK(alarm_pixels(10000, 12000) > 1.5 * alarm_pixels(1000, 2000));
 }
 
 namespace {

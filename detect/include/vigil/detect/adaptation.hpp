@@ -31,6 +31,10 @@ struct ParameterMaps {
   // jump of ground distance): where the threshold is not lowered, and where a candidate below the
   // method's pixel minimum is not kept by its area. Empty when neither adaptation is on.
   cv::Mat1b map_edges;
+  // Where the ground lies AdaptationParams::far_thin_box_from_m away or more: where the
+  // thin-change test's box is AdaptationParams::far_thin_box_px wide. Empty when the motion
+  // adaptation is off.
+  ColumnRuns far_ground;
 };
 
 ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,

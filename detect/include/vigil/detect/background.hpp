@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "vigil/detect/image_ops.hpp"
 #include "vigil/detect/params.hpp"
 
 namespace vigil::detect {
@@ -62,6 +63,9 @@ class CollinsBackground {
   // updates the background and threshold. threshold_scale: per-pixel factor on T (empty = one, for
   // the standard variants).
   void apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale, cv::Mat1b& foreground);
+  // Where `wide` runs, the thin-change test's box is wide_px wide instead of thin_width_px (the
+  // adaptive variants: ParameterMaps::far_ground). Empty: thin_width_px everywhere.
+  void set_wide_box(ColumnRuns wide, double wide_px);
   const cv::Mat1f& background() const { return background_; }
   bool initialised() const { return !background_.empty(); }
   // The frame before the last one applied (I_n-1 after apply(I_n)).
@@ -76,12 +80,16 @@ class CollinsBackground {
   // Per row, with the thin-change test: h_n; I_n - B_n where background, 0 where not; 1 where
   // background, 0 where not; the box's sums of the two.
   std::vector<float> thin_row_, masked_, background_flag_, box_sum_, box_count_;
+  // The wide box: where it applies, its radius, its sums.
+  ColumnRuns wide_;
+  int wide_radius_ = 0;
+  std::vector<float> wide_sum_, wide_count_;
 
   template <bool kThin>
   void apply_rows(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale, float gain,
                   cv::Mat1b& foreground);
   void thin_change_row(const std::uint8_t* in, const float* bg, const float* th, const float* scale,
-                       float gain, int cols);
+                       float gain, int v, int cols);
 };
 
 }  // namespace vigil::detect

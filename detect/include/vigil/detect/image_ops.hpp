@@ -17,6 +17,12 @@ struct ColourScratch {
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch);
 
+// Where a per-pixel choice holds, as column runs [start, end) per row: a few per row, where a
+// 1080p mask would hold 2 MB. Empty: nowhere.
+using ColumnRuns = std::vector<std::vector<cv::Range>>;
+// The runs of a mask's non-zero pixels, row by row.
+ColumnRuns column_runs(const cv::Mat1b& mask);
+
 // Grey levels in 16-bit fixed point, 1/256 of a grey level per unit (up to 256 grey): Method 3's
 // running mean and the thin-change test's threshold are kept so, at half a float plane's memory.
 inline constexpr int kGreyFixedShift = 8;

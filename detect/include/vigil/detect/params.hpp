@@ -58,6 +58,17 @@ struct AdaptationParams {
   // seeds 1-4 (docs/EVALUATION_HISTORY.md): Method 3 adaptive cd 0.535 -> 0.546, fa 0.021 -> 0.016.
   double edge_radius_px = 2.0;
   double edge_distance_ratio = 1.5;
+  // With the motion adaptation, the thin-change test's box (CollinsParams::thin_width_px, Method
+  // 3) is this wide, px, on pixels whose ground lies far_thin_box_from_m away or more (our
+  // choice, twenty-third pass, docs/EVALUATION.md): a far plume in calm air is wider than the
+  // base box there, and its change cancels in the box's mean; nearer, the wide box takes in the
+  // glitter along a shore and more of the land's slow changes. 19 px: the sweep's rule for the
+  // whole frame (standard variant, seeds 1-4). 10 km: of 8, 9 and 10 km the nearest start that
+  // keeps Method 3's targets on seed 1 and seeds 1-4 (seeds 1-4, adaptive cd 0.751, 0.750,
+  // 0.748 against 0.743 without; from 8 or 9 km seed 1's glitter at 9.4 km raises 4 false-alarm
+  // frames, 0.0026, over the standard variant's 0 plus 0.002).
+  double far_thin_box_px = 19.0;
+  double far_thin_box_from_m = 10000.0;
   // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
   // minimum where that admits smaller regions (§5: "a threshold, defined by the number of
   // pixels" is replaced by one in metres): a candidate of fewer pixels than the method's minimum
