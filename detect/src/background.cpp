@@ -50,16 +50,17 @@ int box_sums_inside(const float* a, const float* b, int from, int cols, float* s
   return from;
 }
 
-// The box sums of two rows at radius, the box cut at the row's ends.
-void box_sums(const float* a, const float* b, int cols, int radius, float* sums_a, float* sums_b) {
-  int x = 0;
+// The box sums of two rows at radius over the pixels [from, to), the box cut at the row's ends.
+void box_sums(const float* a, const float* b, int cols, int radius, float* sums_a, float* sums_b,
+              int from, int to) {
+  int x = from;
   const auto one_at_a_time = [&](int until) {
     for (; x < until; ++x) {
       sums_a[x] = box_sum_at(a, x, cols, radius);
       sums_b[x] = box_sum_at(b, x, cols, radius);
     }
   };
-  one_at_a_time(std::min(radius, cols));  // the box cut at the row's start
+  one_at_a_time(std::min(std::max(radius, from), to));  // the box cut at the row's start
   // The unrolled paths, by radius: the widths the sweep tries (thin_width_px 7 to 21).
   using Inside = int (*)(const float*, const float*, int, int, float*, float*);
   constexpr Inside kInside[] = {nullptr,
@@ -73,9 +74,9 @@ void box_sums(const float* a, const float* b, int cols, int radius, float* sums_
                                 box_sums_inside<8>,
                                 box_sums_inside<9>,
                                 box_sums_inside<10>};
-  if (radius < int(std::size(kInside)) && kInside[radius])
-    x = kInside[radius](a, b, x, cols, sums_a, sums_b);
-  one_at_a_time(cols);
+  if (radius < int(std::size(kInside)) && kInside[radius])  // stops 4 px or fewer before `to`
+    x = kInside[radius](a, b, x, std::min(cols, to + radius), sums_a, sums_b);
+  one_at_a_time(to);
 }
 }  // namespace
 
@@ -162,18 +163,11 @@ void CollinsBackground::thin_change_row(const std::uint8_t* in, const float* bg,
   const int radius = std::min(int(params_.thin_width_px) / 2, cols - 1);
   float* __restrict sums = box_sum_.data();
   float* __restrict counts = box_count_.data();
-  box_sums(masked, flag, cols, radius, sums, counts);
-  if (!wide_.empty() && !wide_[std::size_t(v)].empty()) {
-    wide_sum_.resize(n);
-    wide_count_.resize(n);
-    box_sums(masked, flag, cols, std::min(wide_radius_, cols - 1), wide_sum_.data(),
-             wide_count_.data());
+  box_sums(masked, flag, cols, radius, sums, counts, 0, cols);
+  if (!wide_.empty())  // where the wide box applies, its sums replace the base box's
     for (const cv::Range& run : wide_[std::size_t(v)])
-      for (int u = run.start; u < std::min(run.end, cols); ++u) {
-        sums[u] = wide_sum_[std::size_t(u)];
-        counts[u] = wide_count_[std::size_t(u)];
-      }
-  }
+      box_sums(masked, flag, cols, std::min(wide_radius_, cols - 1), sums, counts,
+               std::min(run.start, cols), std::min(run.end, cols));
   // h: I - B less the box's mean; 0 where the box holds no background pixel.
   int x = 0;
 #if CV_SIMD128

@@ -217,13 +217,16 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   CollinsParams p;
   p.rise_max = GENERATE(0.0, 2.0);
   p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 17.0, 23.0, 31.0);  // 23, 31: without their own path
-  // With a wide box of 19 px on the right half of rows 0-3 (ParameterMaps::far_ground).
+  // With a wide box of 19 px in columns 30-79 of rows 0-3, and at the two ends of rows 1 and 2
+  // (ParameterMaps::far_ground): runs that end inside a row and at its ends.
   const bool with_wide_box = GENERATE(false, true);
   CAPTURE(p.rise_max, p.thin_width_px, with_wide_box);
   CollinsBackground background(p);
   cv::Mat1b wide(size, std::uint8_t(0));
   if (with_wide_box) {
-    wide(cv::Rect(50, 0, 53, 4)).setTo(255);
+    wide(cv::Rect(30, 0, 50, 4)).setTo(255);
+    wide(cv::Rect(0, 1, 5, 1)).setTo(255);
+    wide(cv::Rect(98, 2, 5, 1)).setTo(255);
     background.set_wide_box(column_runs(wide), 19);
   }
   // H, the thin-change test's threshold, is kept in 1/256 of a grey level.

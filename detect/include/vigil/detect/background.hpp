@@ -80,10 +80,9 @@ class CollinsBackground {
   // Per row, with the thin-change test: h_n; I_n - B_n where background, 0 where not; 1 where
   // background, 0 where not; the box's sums of the two.
   std::vector<float> thin_row_, masked_, background_flag_, box_sum_, box_count_;
-  // The wide box: where it applies, its radius, its sums.
+  // The wide box: where it applies, its radius.
   ColumnRuns wide_;
   int wide_radius_ = 0;
-  std::vector<float> wide_sum_, wide_count_;
 
   template <bool kThin>
   void apply_rows(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale, float gain,
