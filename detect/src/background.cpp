@@ -163,11 +163,16 @@ void CollinsBackground::thin_change_row(const std::uint8_t* in, const float* bg,
   const int radius = std::min(int(params_.thin_width_px) / 2, cols - 1);
   float* __restrict sums = box_sum_.data();
   float* __restrict counts = box_count_.data();
-  box_sums(masked, flag, cols, radius, sums, counts, 0, cols);
-  if (!wide_.empty())  // where the wide box applies, its sums replace the base box's
-    for (const cv::Range& run : wide_[std::size_t(v)])
-      box_sums(masked, flag, cols, std::min(wide_radius_, cols - 1), sums, counts,
-               std::min(run.start, cols), std::min(run.end, cols));
+  // The base box between the wide box's runs, the wide box on them (each pixel summed once).
+  int from = 0;
+  if (!wide_.empty())
+    for (const cv::Range& run : wide_[std::size_t(v)]) {
+      const int start = std::min(run.start, cols), end = std::min(run.end, cols);
+      box_sums(masked, flag, cols, radius, sums, counts, from, start);
+      box_sums(masked, flag, cols, std::min(wide_radius_, cols - 1), sums, counts, start, end);
+      from = end;
+    }
+  box_sums(masked, flag, cols, radius, sums, counts, from, cols);
   // h: I - B less the box's mean; 0 where the box holds no background pixel.
   int x = 0;
 #if CV_SIMD128
