@@ -171,8 +171,9 @@ std::unique_ptr<Detector> make_method1(const DetectorConfig& config, const Scene
   return make_method<Method1, Method1Params>(config, maps);
 }
 
-std::vector<std::pair<std::string, double>> method1_parameters() {
-  return parameters_of<Method1Params>();
+std::vector<std::pair<std::string, double>> method1_parameters(
+    const std::map<std::string, double>& overrides) {
+  return parameters_of<Method1Params>(overrides);
 }
 
 }  // namespace vigil::detect

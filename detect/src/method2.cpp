@@ -182,8 +182,9 @@ std::unique_ptr<Detector> make_method2(const DetectorConfig& config, const Scene
   return make_method<Method2, Method2Params>(config, maps);
 }
 
-std::vector<std::pair<std::string, double>> method2_parameters() {
-  return parameters_of<Method2Params>();
+std::vector<std::pair<std::string, double>> method2_parameters(
+    const std::map<std::string, double>& overrides) {
+  return parameters_of<Method2Params>(overrides);
 }
 
 }  // namespace vigil::detect

@@ -430,8 +430,9 @@ std::unique_ptr<Detector> make_method3(const DetectorConfig& config, const Scene
   return make_method<Method3, Method3Params>(config, maps);
 }
 
-std::vector<std::pair<std::string, double>> method3_parameters() {
-  return parameters_of<Method3Params>();
+std::vector<std::pair<std::string, double>> method3_parameters(
+    const std::map<std::string, double>& overrides) {
+  return parameters_of<Method3Params>(overrides);
 }
 
 }  // namespace vigil::detect

@@ -2,6 +2,7 @@
 // What the three methods share: frame checks, the adaptive variant's parameter maps and input
 // blur, tracking, the §5 region rules and the confirmation over frames.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,8 +47,10 @@ std::unique_ptr<Detector> make_method(const DetectorConfig& config, const SceneM
 }
 
 template <typename Params>
-std::vector<std::pair<std::string, double>> parameters_of() {
+std::vector<std::pair<std::string, double>> parameters_of(
+    const std::map<std::string, double>& overrides) {
   Params p;
+  p.table().apply(overrides);
   return p.table().values();
 }
 

@@ -77,14 +77,15 @@ std::unique_ptr<Detector> make_detector(const DetectorConfig& config, const Scen
   throw std::invalid_argument("unknown method");
 }
 
-std::vector<std::pair<std::string, double>> method_parameters(Method method) {
+std::vector<std::pair<std::string, double>> method_parameters(
+    Method method, const std::map<std::string, double>& overrides) {
   switch (method) {
     case Method::m1:
-      return method1_parameters();
+      return method1_parameters(overrides);
     case Method::m2:
-      return method2_parameters();
+      return method2_parameters(overrides);
     case Method::m3:
-      return method3_parameters();
+      return method3_parameters(overrides);
   }
   return {};
 }

@@ -31,4 +31,21 @@ std::vector<std::pair<std::string, double>> ParamTable::values() const {
   return out;
 }
 
+ParamTable AdaptationParams::table() {
+  ParamTable t;
+  t.add("blur_max_px", &blur_max_px);
+  t.add("blur_sway_amplitude_m", &blur_sway_amplitude_m);
+  t.add("blur_reference_quantile", &blur_reference_quantile);
+  t.add("edge_radius_px", &edge_radius_px);
+  t.add("edge_distance_ratio", &edge_distance_ratio);
+  t.add("far_thin_box_px", &far_thin_box_px);
+  t.add("far_thin_box_from_m", &far_thin_box_from_m);
+  t.add("candidate_floor_px", &candidate_floor_px);
+  t.add("growth_window_s", &growth_window_s);
+  t.add("still_outline_cells", &still_outline_cells);
+  t.add("smoke_speed_min_m_s", &smoke_speed_min_m_s);
+  t.add("fri_min", &fri_min);
+  return t;
+}
+
 }  // namespace vigil::detect

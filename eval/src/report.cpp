@@ -21,6 +21,14 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
 }
 
+// {name: value, ...}: an object, empty for none.
+json named_values(const std::vector<std::pair<std::string, double>>& values) {
+  json out = json::object();
+  for (const auto& [name, value] : values)
+    out[name] = value;
+  return out;
+}
+
 json optional_json(const auto& v) {
   return v ? json(*v) : json(nullptr);
 }
@@ -192,7 +200,11 @@ json run_json(const RunOutcome& r) {
           {"by_distance", bands_json(r)},
           {"by_contrast", contrast_json(r)},
           {"placement", placement_json(r)},
-          {"per_sequence", per_sequence}};
+          {"per_sequence", per_sequence},
+          {"detector",
+           {{"parameters", named_values(r.method_parameters)},
+            {"adaptations", r.adaptations},
+            {"adaptation_parameters", named_values(r.adaptation_parameters)}}}};
 }
 
 void write_tables(const json& summary, const std::filesystem::path& path) {

@@ -92,7 +92,9 @@ detect::AdaptationSwitches parse_adaptations(const std::string& list) {
   return s;
 }
 
-std::map<std::string, double> parse_overrides(const std::vector<std::string>& items) {
+// NAME=NUMBER items of the option named `option` (--set, --adapt).
+std::map<std::string, double> parse_overrides(const std::vector<std::string>& items,
+                                              const std::string& option) {
   std::map<std::string, double> out;
   for (const auto& item : items) {
     const auto eq = item.find('=');
@@ -104,7 +106,7 @@ std::map<std::string, double> parse_overrides(const std::vector<std::string>& it
       used = 0;
     }
     if (eq == std::string::npos || eq == 0 || used == 0 || used != item.size() - eq - 1)
-      throw ConfigError("--set must be NAME=NUMBER, not '" + item + "'");
+      throw ConfigError(option + " must be NAME=NUMBER, not '" + item + "'");
     out[item.substr(0, eq)] = value;
   }
   return out;
@@ -143,6 +145,18 @@ struct RunSpec {
   bool floor = false;
 };
 
+// What the report says of the detector a run used (RunOutcome::method_parameters and the rest).
+void describe_detector(const RunSpec& spec, eval::RunOutcome& run) {
+  if (spec.floor) return;
+  run.method_parameters = detect::method_parameters(spec.config.method, spec.config.overrides);
+  if (spec.config.variant != detect::Variant::adaptive) return;
+  detect::AdaptationSwitches on = spec.config.adaptations;
+  for (const char* name : kAdaptationNames)
+    if (*switch_of(on, name)) run.adaptations.emplace_back(name);
+  detect::AdaptationParams params = spec.config.adaptation_params;
+  run.adaptation_parameters = params.table().values();
+}
+
 }  // namespace
 
 int dataset_import(const DatasetImportArgs& args, std::ostream& out) {
@@ -178,8 +192,14 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
     variants = {args.variant};
   else
     throw ConfigError("--variant must be standard, adaptive or both, not '" + args.variant + "'");
-  const auto overrides = parse_overrides(args.overrides);
+  const auto overrides = parse_overrides(args.overrides, "--set");
   const auto adaptations = parse_adaptations(args.adaptations);
+  detect::AdaptationParams adaptation_params;
+  try {
+    adaptation_params.table().apply(parse_overrides(args.adaptation_overrides, "--adapt"));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--adapt: ") + e.what());
+  }
 
   std::vector<RunSpec> specs;
   for (const auto& method : methods) {
@@ -192,6 +212,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
       spec.config.method = detect::parse_method(method);
       spec.config.variant = detect::parse_variant(variant);
       spec.config.adaptations = adaptations;
+      spec.config.adaptation_params = adaptation_params;
       spec.config.overrides = overrides;
       spec.config.stabiliser.enabled = args.stabilise;
       specs.push_back(spec);
@@ -203,6 +224,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
         spec.config.variant = detect::Variant::adaptive;
         spec.config.adaptations = detect::AdaptationSwitches::none();
         *switch_of(spec.config.adaptations, name) = true;
+        spec.config.adaptation_params = adaptation_params;
         spec.config.overrides = overrides;
         spec.config.stabiliser.enabled = args.stabilise;
         specs.push_back(spec);
@@ -243,6 +265,7 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
       }
     };
     runs.push_back(eval::run_evaluation(datasets, spec.method, spec.variant, factory, options));
+    describe_detector(spec, runs.back());
     const auto m = eval::measures_of(runs.back().global);
     const auto& r = runs.back();
     const double frames = double(std::max<std::size_t>(r.frames, 1));

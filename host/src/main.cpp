@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
   ev->add_option("--out", eval_args.out_dir, "report directory")->required();
   ev->add_option("--set", eval_args.overrides,
                  "NAME=VALUE: a method parameter, for both variants (repeat)");
+  ev->add_option("--adapt", eval_args.adaptation_overrides,
+                 "NAME=VALUE: a parameter of the adaptations, for the adaptive variant (repeat)");
   ev->add_option("--adaptations", eval_args.adaptations,
                  "the adaptive variant's adaptations: all, or a comma list of motion_threshold, "
                  "blur, min_area, growth, fri")

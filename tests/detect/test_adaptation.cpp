@@ -89,6 +89,26 @@ TEST_CASE("the motion adaptation marks the far ground where the thin-change box 
   CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true).far_ground.empty());
 }
 
+TEST_CASE("the adaptations' parameters are set by name, and unknown names are refused",
+          "[detect]") {
+  AdaptationParams params;
+  ParamTable table = params.table();
+  // Every number of the struct has a name: the table holds as many as the struct's doubles.
+  CHECK(table.values().size() * sizeof(double) == sizeof(AdaptationParams));
+  table.apply({{"far_thin_box_from_m", 8000}, {"far_thin_box_px", 25}, {"fri_min", 0.4}});
+  CHECK(params.far_thin_box_from_m == 8000);
+  CHECK(params.far_thin_box_px == 25);
+  CHECK(params.fri_min == 0.4);
+  CHECK(params.blur_max_px == AdaptationParams{}.blur_max_px);
+  // Set by name, the start moves the far ground as the field does.
+  const cv::Size size(100, 20);
+  const auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right
+  CHECK(build_parameter_maps(maps, size, {}, params, true).far_ground[10][0] == cv::Range(77, 100));
+  CHECK_THROWS_WITH(table.set("far_box", 1), Catch::Contains("unknown parameter 'far_box'") &&
+                                                 Catch::Contains("far_thin_box_px"));
+  CHECK_THROWS_WITH(table.set("fri_min", std::nan("")), Catch::Contains("finite"));
+}
+
 TEST_CASE("the motion threshold is not lowered next to a skyline or a crest in front of far land",
           "[detect]") {
   // Sky in rows 0-9; below it ground 1 km away in columns 0-49 and 10 km away in 50-99.

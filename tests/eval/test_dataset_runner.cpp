@@ -420,6 +420,16 @@ TEST_CASE("vigil dataset import and vigil eval with the floor", "[eval][cli]") {
       vigil + " eval --dataset " + (dir.path() / "suite").string() +
       " --method m2 --variant standard --set nope=1 --out " + (dir.path() / "r5").string());
   CHECK_THAT(unknown_set.output, Catch::Contains("unknown parameter 'nope'"));
+  const auto unknown_adapt = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method m3 --variant standard --adapt far_box=19 --out " + (dir.path() / "r5").string());
+  CHECK(unknown_adapt.exit_code != 0);
+  CHECK_THAT(unknown_adapt.output, Catch::Contains("--adapt: unknown parameter 'far_box'") &&
+                                       Catch::Contains("far_thin_box_px"));
+  const auto bad_adapt = vigil::test::run_command(
+      vigil + " eval --dataset " + (dir.path() / "suite").string() +
+      " --method m3 --variant standard --adapt fri_min=low --out " + (dir.path() / "r5").string());
+  CHECK_THAT(bad_adapt.output, Catch::Contains("--adapt must be NAME=NUMBER, not 'fri_min=low'"));
   const auto bad =
       vigil::test::run_command(vigil + " eval --dataset " + (dir.path() / "nothing").string() +
                                " --method floor --out " + (dir.path() / "r3").string());

@@ -50,13 +50,27 @@ TEST_CASE("a small suite has the requested shape, and its seed decides its bytes
                                  " --camera cam0 --preset p01 --pixel 600,500");
   CHECK_THAT(query.output, Catch::Contains("\"fri\":"));
   const auto eval = run_command(kVigil + " eval --dataset " + dir.file("a") +
-                                " --method m3 --variant both --ablation --out " + dir.file("r"));
+                                " --method m3 --variant both --ablation --set thin_width_px=13 "
+                                "--adapt far_thin_box_px=25 --out " +
+                                dir.file("r"));
   INFO(eval.output);
   REQUIRE(eval.exit_code == 0);
   const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "r/summary.json"));
   REQUIRE(summary["runs"].size() == 2 + 5);
   CHECK(summary["runs"][1]["variant"] == "adaptive");
   CHECK(summary["runs"][6]["variant"] == "only-fri");
+  // Each run names the detector it used: --set for both variants, --adapt for the adaptive ones.
+  const auto& standard = summary["runs"][0]["detector"];
+  CHECK(standard["parameters"]["thin_width_px"] == 13);
+  CHECK(standard["parameters"]["min_pixels"] > 0);
+  CHECK(standard["adaptations"].empty());
+  CHECK(standard["adaptation_parameters"].empty());
+  const auto& adaptive = summary["runs"][1]["detector"];
+  CHECK(adaptive["parameters"]["thin_width_px"] == 13);
+  CHECK(adaptive["adaptations"].size() == 5);
+  CHECK(adaptive["adaptation_parameters"]["far_thin_box_px"] == 25);
+  CHECK(adaptive["adaptation_parameters"]["fri_min"] == 0.2);
+  CHECK(summary["runs"][6]["detector"]["adaptations"] == nlohmann::json::array({"fri"}));
   for (const auto& r : summary["runs"])
     CHECK(r["global"]["tp"].get<int>() + r["global"]["fn"].get<int>() +
               r["global"]["tn"].get<int>() + r["global"]["fp"].get<int>() ==

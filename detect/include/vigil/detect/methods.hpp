@@ -64,7 +64,9 @@ struct DetectorConfig {
 // invalid maps (validate_maps) and unknown parameter names are rejected too.
 std::unique_ptr<Detector> make_detector(const DetectorConfig& config, const SceneMaps& maps);
 
-// A method's base parameters and their defaults.
-std::vector<std::pair<std::string, double>> method_parameters(Method method);
+// A method's base parameters by name: their defaults, with `overrides` applied (throws
+// std::invalid_argument on an unknown name).
+std::vector<std::pair<std::string, double>> method_parameters(
+    Method method, const std::map<std::string, double>& overrides = {});
 
 }  // namespace vigil::detect

@@ -33,6 +33,19 @@ inline constexpr double kGrowthSigma_m2_s = 76.33;
 inline constexpr double kGrowthSigmas = 6.0;
 }  // namespace paper
 
+// A method's tunable numbers by name, for overrides from the command line and the sweep.
+class ParamTable {
+ public:
+  void add(std::string name, double* value) { entries_.emplace_back(std::move(name), value); }
+  // Throws std::invalid_argument naming the parameter and the known names.
+  void set(const std::string& name, double value);
+  void apply(const std::map<std::string, double>& overrides);
+  std::vector<std::pair<std::string, double>> values() const;
+
+ private:
+  std::vector<std::pair<std::string, double*>> entries_;
+};
+
 // Our choices for the free parts of the adaptations (ALGORITHMS.md A.5 [SUG]).
 struct AdaptationParams {
   // Longest horizontal blur, px (A.5 [SUG]). The length is the span in pixels of a sway of
@@ -103,19 +116,9 @@ struct AdaptationParams {
   // of "low": only (nearly) risk-free ground such as water and bare rock is rejected (our choice:
   // the paper gives no value; "moderate" would silence whole wet days).
   double fri_min = 0.2;
-};
 
-// A method's tunable numbers by name, for overrides from the command line and the sweep.
-class ParamTable {
- public:
-  void add(std::string name, double* value) { entries_.emplace_back(std::move(name), value); }
-  // Throws std::invalid_argument naming the parameter and the known names.
-  void set(const std::string& name, double value);
-  void apply(const std::map<std::string, double>& overrides);
-  std::vector<std::pair<std::string, double>> values() const;
-
- private:
-  std::vector<std::pair<std::string, double*>> entries_;
+  // Every number above by its name, for the adaptive variant's overrides (`vigil eval --adapt`).
+  ParamTable table();
 };
 
 }  // namespace vigil::detect

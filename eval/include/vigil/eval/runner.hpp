@@ -50,6 +50,10 @@ struct RunOutcome {
   // Wall time in the detector and in all (reading, scoring, writing included), seconds.
   double detector_s = 0, total_s = 0;
   std::size_t frames = 0;
+  // The detector as run, by name, for the report (what reproduces the run): the method's base
+  // parameters, and for an adaptive run the adaptations switched on and their parameters.
+  std::vector<std::pair<std::string, double>> method_parameters, adaptation_parameters;
+  std::vector<std::string> adaptations;
 };
 
 struct RunOptions {

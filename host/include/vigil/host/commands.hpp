@@ -74,6 +74,8 @@ struct EvalArgs {
   std::string variant = "both";
   std::string out_dir;
   std::vector<std::string> overrides;  // NAME=VALUE, a method's base parameter (both variants)
+  // NAME=VALUE, a parameter of the adaptations (detect::AdaptationParams; adaptive variant only).
+  std::vector<std::string> adaptation_overrides;
   // Which adaptations the adaptive variant applies: "all", or a comma list of motion_threshold,
   // blur, min_area, growth, fri.
   std::string adaptations = "all";
