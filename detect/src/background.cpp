@@ -61,7 +61,8 @@ void box_sums(const float* a, const float* b, int cols, int radius, float* sums_
     }
   };
   one_at_a_time(std::min(std::max(radius, from), to));  // the box cut at the row's start
-  // The unrolled paths, by radius: the widths the sweep tries (thin_width_px 7 to 21).
+  // The unrolled paths, by radius: the widths the sweep tries (thin_width_px 7 to 21) and the
+  // far box's (AdaptationParams::far_thin_box_px, up to 31).
   using Inside = int (*)(const float*, const float*, int, int, float*, float*);
   constexpr Inside kInside[] = {nullptr,
                                 nullptr,
@@ -73,7 +74,12 @@ void box_sums(const float* a, const float* b, int cols, int radius, float* sums_
                                 box_sums_inside<7>,
                                 box_sums_inside<8>,
                                 box_sums_inside<9>,
-                                box_sums_inside<10>};
+                                box_sums_inside<10>,
+                                box_sums_inside<11>,
+                                box_sums_inside<12>,
+                                box_sums_inside<13>,
+                                box_sums_inside<14>,
+                                box_sums_inside<15>};
   if (radius < int(std::size(kInside)) && kInside[radius])  // stops 4 px or fewer before `to`
     x = kInside[radius](a, b, x, std::min(cols, to + radius), sums_a, sums_b);
   one_at_a_time(to);

@@ -236,18 +236,19 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   const cv::Size size(103, 7);
   CollinsParams p;
   p.rise_max = GENERATE(0.0, 2.0);
-  p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 17.0, 23.0, 31.0);  // 23, 31: without their own path
-  // With a wide box of 19 px in columns 30-79 of rows 0-3, and at the two ends of rows 1 and 2
-  // (ParameterMaps::far_ground): runs that end inside a row and at its ends.
+  p.thin_width_px = GENERATE(0.0, 7.0, 9.0, 17.0, 31.0, 35.0);  // 35: without its own path
+  // With a wide box of 19 or 25 px in columns 30-79 of rows 0-3, and at the two ends of rows 1
+  // and 2 (ParameterMaps::far_ground): runs that end inside a row and at its ends.
   const bool with_wide_box = GENERATE(false, true);
-  CAPTURE(p.rise_max, p.thin_width_px, with_wide_box);
+  const int wide_px = GENERATE(19, 25);
+  CAPTURE(p.rise_max, p.thin_width_px, with_wide_box, wide_px);
   CollinsBackground background(p);
   cv::Mat1b wide(size, std::uint8_t(0));
   if (with_wide_box) {
     wide(cv::Rect(30, 0, 50, 4)).setTo(255);
     wide(cv::Rect(0, 1, 5, 1)).setTo(255);
     wide(cv::Rect(98, 2, 5, 1)).setTo(255);
-    background.set_wide_box(column_runs(wide), 19);
+    background.set_wide_box(column_runs(wide), wide_px);
   }
   // H, the thin-change test's threshold, is kept in 1/256 of a grey level.
   const auto fixed = [](float grey) { return std::nearbyint(grey * 256.0f) / 256.0f; };
@@ -285,7 +286,7 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
         const auto d = [&](int x) { return float(frame(v, x)) - gain * ref_b(v, x); };
         const auto background = [&](int x) { return std::abs(d(x)) <= ref_t(v, x) * scale(v, x); };
         for (int u = 0; u < size.width; ++u) {
-          const int radius = wide(v, u) ? 19 / 2 : int(p.thin_width_px) / 2;
+          const int radius = wide(v, u) ? wide_px / 2 : int(p.thin_width_px) / 2;
           float sum = background(u) ? d(u) : 0.0f, n = background(u) ? 1.0f : 0.0f;
           for (int x = std::max(0, u - radius); x <= std::min(size.width - 1, u + radius); ++x)
             if (x != u && background(x)) {
