@@ -69,10 +69,9 @@ TEST_CASE("the motion adaptation marks the far ground where the thin-change box 
   auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right
   maps.pixel_class.rowRange(0, 5).setTo(pixel_class::sky);
   maps.distance_m.rowRange(0, 5).setTo(std::numeric_limits<float>::quiet_NaN());
-  AdaptationParams from_8_km;
-  from_8_km.far_thin_box_from_m = 8000;
-  const ParameterMaps p = build_parameter_maps(maps, size, {}, from_8_km, true);
-  // Column u lies at 1000 + 9000 u / 99 m: 8 km from u = 77 on; the sky is not far ground.
+  // The default, 8 km. Column u lies at 1000 + 9000 u / 99 m: 8 km from u = 77 on; the sky is
+  // not far ground.
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, {}, true);
   REQUIRE(p.far_ground.size() == 20);
   for (int v = 0; v < 20; ++v) {
     CAPTURE(v);
@@ -84,8 +83,11 @@ TEST_CASE("the motion adaptation marks the far ground where the thin-change box 
       CHECK(runs[0] == cv::Range(77, 100));
     }
   }
-  // The default, 10 km: the last column only.
-  CHECK(build_parameter_maps(maps, size, {}, {}, true).far_ground[10][0] == cv::Range(99, 100));
+  // From 9.5 km: column 94 on.
+  AdaptationParams from_9_5_km;
+  from_9_5_km.far_thin_box_from_m = 9500;
+  CHECK(build_parameter_maps(maps, size, {}, from_9_5_km, true).far_ground[10][0] ==
+        cv::Range(94, 100));
   CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true).far_ground.empty());
 }
 
@@ -95,15 +97,15 @@ TEST_CASE("the adaptations' parameters are set by name, and unknown names are re
   ParamTable table = params.table();
   // Every number of the struct has a name: the table holds as many as the struct's doubles.
   CHECK(table.values().size() * sizeof(double) == sizeof(AdaptationParams));
-  table.apply({{"far_thin_box_from_m", 8000}, {"far_thin_box_px", 25}, {"fri_min", 0.4}});
-  CHECK(params.far_thin_box_from_m == 8000);
+  table.apply({{"far_thin_box_from_m", 9500}, {"far_thin_box_px", 25}, {"fri_min", 0.4}});
+  CHECK(params.far_thin_box_from_m == 9500);
   CHECK(params.far_thin_box_px == 25);
   CHECK(params.fri_min == 0.4);
   CHECK(params.blur_max_px == AdaptationParams{}.blur_max_px);
   // Set by name, the start moves the far ground as the field does.
   const cv::Size size(100, 20);
   const auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right
-  CHECK(build_parameter_maps(maps, size, {}, params, true).far_ground[10][0] == cv::Range(77, 100));
+  CHECK(build_parameter_maps(maps, size, {}, params, true).far_ground[10][0] == cv::Range(94, 100));
   CHECK_THROWS_WITH(table.set("far_box", 1), Catch::Contains("unknown parameter 'far_box'") &&
                                                  Catch::Contains("far_thin_box_px"));
   CHECK_THROWS_WITH(table.set("fri_min", std::nan("")), Catch::Contains("finite"));

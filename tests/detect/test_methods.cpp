@@ -802,7 +802,7 @@ TEST_CASE("Method 3 adaptive: the thin-change box widens where the ground is far
           "[detect][adaptive]") {
   // The column above, 15 px wide: wider than the 9-px box, so that its change cancels in the
   // box's mean but at its edges. With the motion adaptation alone, on maps of ground 10-12 km
-  // away the 19-px box applies (AdaptationParams::far_thin_box_px); on ground 1-2 km away it
+  // away the 23-px box applies (AdaptationParams::far_thin_box_px); on ground 1-2 km away it
   // does not. The threshold's +-10 % spans the view alike on both maps.
   const cv::Mat bg = hazy_background(0.3, cv::Scalar(165, 170, 160));
   AdaptationSwitches motion_only = AdaptationSwitches::none();
@@ -816,7 +816,8 @@ TEST_CASE("Method 3 adaptive: the thin-change box widens where the ground is far
         if (r.alarm) n += r.pixel_count;
     return n;
   };
-  // The alarm covers the column, not only its edges: 9154 against 4889 pixels when written.
+  // The alarm covers the column, not only its edges (at 19 px 9154 against 4889 pixels when
+  // written; at 23 px, the twenty-fourth pass, 13339 against 4889).
   CHECK(alarm_pixels(10000, 12000) > 1.5 * alarm_pixels(1000, 2000));
 }
 

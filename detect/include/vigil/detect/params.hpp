@@ -75,13 +75,14 @@ struct AdaptationParams {
   // 3) is this wide, px, on pixels whose ground lies far_thin_box_from_m away or more (our
   // choice, twenty-third pass, docs/EVALUATION.md): a far plume in calm air is wider than the
   // base box there, and its change cancels in the box's mean; nearer, the wide box takes in the
-  // glitter along a shore and more of the land's slow changes. 19 px: the sweep's rule for the
-  // whole frame (standard variant, seeds 1-4). 10 km: of 8, 9 and 10 km the nearest start that
-  // keeps Method 3's targets on seed 1 and seeds 1-4 (seeds 1-4, adaptive cd 0.751, 0.750,
-  // 0.748 against 0.743 without; from 8 or 9 km seed 1's glitter at 9.4 km raises 4 false-alarm
-  // frames, 0.0026, over the standard variant's 0 plus 0.002).
-  double far_thin_box_px = 19.0;
-  double far_thin_box_from_m = 10000.0;
+  // glitter along a shore and more of the land's slow changes. 23 px from 8 km: the best
+  // Method 3 adaptive MCC over seeds 1-4 of a grid of 15-31 px and 6-12 km (twenty-fourth pass:
+  // 0.757, cd 0.759 at fa 0.0013, against 0.746 at the twenty-third pass's 19 px from 10 km),
+  // every Method 3 target kept on seed 1 and seeds 1-4; from 7 km or nearer the glitter along
+  // the shores raises 47-57 false-alarm frames. Checked on the held-out seeds 5-8 after the
+  // choice: cd 0.684 -> 0.689, MCC 0.693 -> 0.696.
+  double far_thin_box_px = 23.0;
+  double far_thin_box_from_m = 8000.0;
   // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
   // minimum where that admits smaller regions (§5: "a threshold, defined by the number of
   // pixels" is replaced by one in metres): a candidate of fewer pixels than the method's minimum
