@@ -33,7 +33,8 @@ inline constexpr double kGrowthSigma_m2_s = 76.33;
 inline constexpr double kGrowthSigmas = 6.0;
 }  // namespace paper
 
-// A method's tunable numbers by name, for overrides from the command line and the sweep.
+// Tunable numbers by name (a method's base parameters, the adaptations' parameters), for
+// overrides from the command line and the sweep.
 class ParamTable {
  public:
   void add(std::string name, double* value) { entries_.emplace_back(std::move(name), value); }
