@@ -83,7 +83,8 @@ struct Method3Params {
   // place (our choice; +0.009 to +0.019 cd, no added false alarm, docs/EVALUATION_HISTORY.md).
   double stay_fraction_min = 0.5;
   // ... and, against a region this long ago, more pixels or a higher top: a plume grows or rises,
-  // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km).
+  // a stuck background patch does not (our choice; 8 s is ~1 px of growth at 10 km; on the far
+  // ground of the adaptive variants AdaptationParams::far_growth_span_s, 5 s).
   double growth_span_s = 8;
   // A track younger than that passes the test over this shorter span when its region grew in
   // its last steps (young_grown_min, below: every one of them), its top rose over the span and its
@@ -302,6 +303,19 @@ class Method3 final : public MethodBase {
            (p_.reject_returns > 0 && track.returned(std::size_t(p_.dynamics_steps)));
   }
 
+  // The growth test's span for this track: the far one where its lowest ground point lies on
+  // the far ground (AdaptationParams::far_growth_span_s; the adaptive variants with the motion
+  // adaptation), the base one elsewhere.
+  double growth_span_s(const Track& track) const {
+    const ColumnRuns& far = parameter_maps().far_ground;
+    const double far_span_s = adaptation_params().far_growth_span_s;
+    if (far.empty() || far_span_s <= 0 || !track.lowest_ground_px) return p_.growth_span_s;
+    const cv::Point p = *track.lowest_ground_px;
+    for (const cv::Range& run : far[std::size_t(p.y)])
+      if (p.x >= run.start && p.x < run.end) return far_span_s;
+    return p_.growth_span_s;
+  }
+
   bool dynamics(const Track& track) const {
     const auto& h = track.history;  // this frame's observation is the newest
     const std::size_t steps = std::size_t(p_.dynamics_steps);
@@ -313,7 +327,7 @@ class Method3 final : public MethodBase {
     }
     const auto& old = h[h.size() - steps];
     const auto& now = h.back();
-    const Observation* span = track.before(now.t_s, p_.growth_span_s);
+    const Observation* span = track.before(now.t_s, growth_span_s(track));
     bool grew = span && (now.pixel_count > span->pixel_count || now.top_y() < span->top_y());
     if (!span && p_.young_span_s > 0) {
       span = track.before(now.t_s, p_.young_span_s);

@@ -40,6 +40,7 @@ ParamTable AdaptationParams::table() {
   t.add("edge_distance_ratio", &edge_distance_ratio);
   t.add("far_thin_box_px", &far_thin_box_px);
   t.add("far_thin_box_from_m", &far_thin_box_from_m);
+  t.add("far_growth_span_s", &far_growth_span_s);
   t.add("candidate_floor_px", &candidate_floor_px);
   t.add("growth_window_s", &growth_window_s);
   t.add("still_outline_cells", &still_outline_cells);

@@ -941,3 +941,34 @@ TEST_CASE("Method 3: a band that a shifted ridge line leaves is no alarm", "[det
   CHECK(alarms(0) > 10);  // the test off
   CHECK(alarms(0.7) == 0);
 }
+
+TEST_CASE("Method 3 adaptive: on far ground the growth test reads a shorter span",
+          "[detect][adaptive]") {
+  // A plume growing from frame 10 on, without the young path (young_span_s 0), so that the
+  // growth test waits for a region growth_span_s old. On ground 10-12 km away that span is
+  // AdaptationParams::far_growth_span_s; on ground 1-2 km away it stays the base span (first
+  // alarms at frames 15 and 18 when written).
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  AdaptationSwitches motion_only = AdaptationSwitches::none();
+  motion_only.motion_threshold = true;
+  const auto first_alarm = [&](double near_m, double far_m, double far_span_s) {
+    DetectorConfig c;
+    c.method = Method::m3;
+    c.variant = Variant::adaptive;
+    c.adaptations = motion_only;
+    c.adaptation_params.far_growth_span_s = far_span_s;
+    c.overrides["young_span_s"] = 0;
+    auto d = make_detector(c, flat_maps(kSize, 2.0, 0.6, near_m, far_m));
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(plume_frame(bg, k, 0.65), k).regions)
+        if (r.alarm && r.bbox.contains(kSource)) return k;
+    return -1;
+  };
+  const double far_span_s = AdaptationParams{}.far_growth_span_s;
+  const int far_default = first_alarm(10000, 12000, far_span_s);
+  const int far_base = first_alarm(10000, 12000, 0);
+  CAPTURE(far_default, far_base);
+  REQUIRE(far_default >= 0);
+  CHECK((far_base < 0 || far_default < far_base));
+  CHECK(first_alarm(1000, 2000, far_span_s) == first_alarm(1000, 2000, 0));
+}

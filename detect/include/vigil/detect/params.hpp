@@ -84,6 +84,14 @@ struct AdaptationParams {
   // choice: cd 0.684 -> 0.689, MCC 0.693 -> 0.696.
   double far_thin_box_px = 23.0;
   double far_thin_box_from_m = 8000.0;
+  // With the motion adaptation, Method 3's growth test (Method3Params::growth_span_s, 8 s)
+  // compares with the region this many seconds ago, s, for a track whose lowest ground point
+  // lies on the same far ground (our choice, twenty-fourth pass, docs/EVALUATION.md; 0 = the
+  // base span everywhere): far away a plume adds its pixels more slowly, and 8 s of a young
+  // far plume held its first alarm back. 5 s: of 3, 4 and 5 s (seeds 1-4, adaptive MCC 0.761,
+  // 0.760, 0.759; 0.757 at 8 s) the shortest that raises no false-alarm frame; at 3 and 4 s
+  // seed 1's glitter at 9.4 km raises 3 frames, at the edge of that seed's allowance.
+  double far_growth_span_s = 5.0;
   // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
   // minimum where that admits smaller regions (§5: "a threshold, defined by the number of
   // pixels" is replaced by one in metres): a candidate of fewer pixels than the method's minimum
