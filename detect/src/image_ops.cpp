@@ -25,6 +25,13 @@ ColumnRuns column_runs(const cv::Mat1b& mask) {
   return runs;
 }
 
+bool in_runs(const ColumnRuns& runs, cv::Point p) {
+  if (p.y < 0 || std::size_t(p.y) >= runs.size()) return false;
+  const auto& row = runs[std::size_t(p.y)];
+  return std::any_of(row.begin(), row.end(),
+                     [&](const cv::Range& run) { return p.x >= run.start && p.x < run.end; });
+}
+
 void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_saturation,
                      ColourScratch& scratch) {
   // Whole-plane operations (SIMD in OpenCV) into buffers kept from frame to frame: fresh 1080p

@@ -307,13 +307,10 @@ class Method3 final : public MethodBase {
   // the far ground (AdaptationParams::far_growth_span_s; the adaptive variants with the motion
   // adaptation), the base one elsewhere.
   double growth_span_s(const Track& track) const {
-    const ColumnRuns& far = parameter_maps().far_ground;
     const double far_span_s = adaptation_params().far_growth_span_s;
-    if (far.empty() || far_span_s <= 0 || !track.lowest_ground_px) return p_.growth_span_s;
-    const cv::Point p = *track.lowest_ground_px;
-    for (const cv::Range& run : far[std::size_t(p.y)])
-      if (p.x >= run.start && p.x < run.end) return far_span_s;
-    return p_.growth_span_s;
+    const bool far = far_span_s > 0 && track.lowest_ground_px &&
+                     in_runs(parameter_maps().far_ground, *track.lowest_ground_px);
+    return far ? far_span_s : p_.growth_span_s;
   }
 
   bool dynamics(const Track& track) const {

@@ -207,27 +207,25 @@ int evaluate(const EvalArgs& args, std::ostream& out) {
       specs.push_back({"floor", "standard", {}, true});  // the harness's fixture, no maps
       continue;
     }
-    for (const auto& variant : variants) {
-      RunSpec spec{method, variant, {}, false};
+    // A run of this method under a report label, with what every run shares.
+    const auto spec_of = [&](const std::string& label, detect::Variant variant,
+                             detect::AdaptationSwitches on) {
+      RunSpec spec{method, label, {}, false};
       spec.config.method = detect::parse_method(method);
-      spec.config.variant = detect::parse_variant(variant);
-      spec.config.adaptations = adaptations;
+      spec.config.variant = variant;
+      spec.config.adaptations = on;
       spec.config.adaptation_params = adaptation_params;
       spec.config.overrides = overrides;
       spec.config.stabiliser.enabled = args.stabilise;
-      specs.push_back(spec);
-    }
+      return spec;
+    };
+    for (const auto& variant : variants)
+      specs.push_back(spec_of(variant, detect::parse_variant(variant), adaptations));
     if (args.ablation)
       for (const char* name : kAdaptationNames) {
-        RunSpec spec{method, std::string("only-") + name, {}, false};
-        spec.config.method = detect::parse_method(method);
-        spec.config.variant = detect::Variant::adaptive;
-        spec.config.adaptations = detect::AdaptationSwitches::none();
-        *switch_of(spec.config.adaptations, name) = true;
-        spec.config.adaptation_params = adaptation_params;
-        spec.config.overrides = overrides;
-        spec.config.stabiliser.enabled = args.stabilise;
-        specs.push_back(spec);
+        detect::AdaptationSwitches alone = detect::AdaptationSwitches::none();
+        *switch_of(alone, name) = true;
+        specs.push_back(spec_of(std::string("only-") + name, detect::Variant::adaptive, alone));
       }
   }
   // Unknown parameter names fail here, before any frame is read.

@@ -91,6 +91,20 @@ TEST_CASE("the motion adaptation marks the far ground where the thin-change box 
   CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true).far_ground.empty());
 }
 
+TEST_CASE("in_runs finds a pixel in its row's runs only", "[detect]") {
+  cv::Mat1b mask(3, 10, std::uint8_t(0));
+  mask(cv::Rect(2, 1, 3, 1)).setTo(255);  // row 1, columns 2-4
+  mask(cv::Rect(8, 1, 2, 1)).setTo(255);  // and 8-9
+  const ColumnRuns runs = column_runs(mask);
+  CHECK(in_runs(runs, {2, 1}));
+  CHECK(in_runs(runs, {4, 1}));
+  CHECK(in_runs(runs, {9, 1}));
+  CHECK_FALSE(in_runs(runs, {5, 1}));  // between the runs
+  CHECK_FALSE(in_runs(runs, {3, 0}));  // another row
+  CHECK_FALSE(in_runs(runs, {3, 7}));  // beyond the rows
+  CHECK_FALSE(in_runs({}, {3, 1}));    // no runs
+}
+
 TEST_CASE("the adaptations' parameters are set by name, and unknown names are refused",
           "[detect]") {
   AdaptationParams params;

@@ -22,6 +22,8 @@ void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_satu
 using ColumnRuns = std::vector<std::vector<cv::Range>>;
 // The runs of a mask's non-zero pixels, row by row.
 ColumnRuns column_runs(const cv::Mat1b& mask);
+// Whether pixel p lies in one of the runs of its row (false for empty runs or a row beyond them).
+bool in_runs(const ColumnRuns& runs, cv::Point p);
 
 // Grey levels in 16-bit fixed point, 1/256 of a grey level per unit (up to 256 grey): Method 3's
 // running mean and the thin-change test's threshold are kept so, at half a float plane's memory.
