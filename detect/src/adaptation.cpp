@@ -140,9 +140,11 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   const bool edges_needed = switches.motion_threshold || switches.min_area;
   if (maps.empty() || !(edges_needed || blur)) return out;
   cv::Mat1b far_ground;
+  cv::Mat1f time_scale;  // only while the maps are built: kept as runs
   if (switches.motion_threshold) {
     out.threshold_scale = cv::Mat1f(frame_size, 1.0f);
     far_ground = cv::Mat1b(frame_size, std::uint8_t(0));
+    if (params.slow_background_max > 1) time_scale = cv::Mat1f(frame_size, 1.0f);
   }
   if (blur) out.blur_radius_px = cv::Mat1b(frame_size, std::uint8_t(0));
   std::vector<float> ground;
@@ -183,6 +185,13 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
         if (edges(v, u)) g = std::max(g, 0.0);
         out.threshold_scale(v, u) = float(1.0 + paper::kThresholdScaleMax * g);
         if (has_ground(c) && d >= params.far_thin_box_from_m) far_ground(v, u) = 255;
+        // The background's time constant in proportion to the ground's distance
+        // (AdaptationParams::slow_background_from_m).
+        if (!time_scale.empty() && has_ground(c)) {
+          const double scale = std::clamp(d / std::max(params.slow_background_from_m, 1.0), 1.0,
+                                          params.slow_background_max);
+          time_scale(v, u) = float(std::round(scale / kTimeScaleStep) * kTimeScaleStep);
+        }
       }
       if (blur && has_ground(c)) {
         // A.5.2: length L = clamp(round(L_max D_ref / D), 1, L_max); radius (L - 1) / 2.
@@ -192,6 +201,7 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
     }
   out.blur_active = blur && cv::countNonZero(out.blur_radius_px) > 0;
   if (switches.motion_threshold) out.far_ground = column_runs(far_ground);
+  if (!time_scale.empty()) out.background_time_scale = value_runs(time_scale, 1.0f);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iterator>
 #include <opencv2/core/hal/intrin.hpp>
+#include <utility>
 
 namespace vigil::detect {
 namespace {
@@ -99,6 +100,21 @@ void add_parameters(ParamTable& table, CollinsParams& params) {
 void CollinsBackground::set_wide_box(ColumnRuns wide, double wide_px) {
   wide_ = std::move(wide);
   wide_radius_ = std::max(int(wide_px) / 2, 0);
+}
+
+void CollinsBackground::set_time_scale(ValueRuns scale) {
+  time_scale_ = std::move(scale);
+}
+
+const float* CollinsBackground::background_rate_row(int v, int cols) {
+  if (std::size_t(v) >= time_scale_.size() || time_scale_[std::size_t(v)].empty()) return nullptr;
+  background_rate_.assign(std::size_t(cols), float(1 - params_.alpha));
+  for (const ValueRun& run : time_scale_[std::size_t(v)]) {
+    const float rate = float((1 - params_.alpha) / std::max(double(run.value), 1.0));
+    std::fill(background_rate_.begin() + std::min(run.columns.start, cols),
+              background_rate_.begin() + std::min(run.columns.end, cols), rate);
+  }
+  return background_rate_.data();
 }
 
 void CollinsBackground::apply(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale,
@@ -212,6 +228,7 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
     float* __restrict bg = background_.ptr<float>(v);
     float* __restrict th = threshold_.ptr<float>(v);
     std::uint8_t* __restrict fg = foreground.ptr(v);
+    const float* __restrict bg_rate = background_rate_row(v, luma.cols);
     const float* __restrict h = nullptr;
     std::uint16_t* __restrict thin_th = nullptr;
     if constexpr (kThin) {
@@ -282,8 +299,9 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
               cv::v_select(moving | thin_fg, thin_thr, updated_v(thin_thr, h_abs, v_thin_rise));
           any_fg = any_fg | thin_fg;
         }
+        const cv::v_float32x4 rate_bg = bg_rate ? cv::v_load(bg_rate + x) : v_rate_bg;
         const cv::v_float32x4 rate =
-            cv::v_select(moving, v_zero, cv::v_select(any_fg, v_rate_fg, v_rate_bg));
+            cv::v_select(moving, v_zero, cv::v_select(any_fg, v_rate_fg, rate_bg));
         cv::v_store(bg + x, cv::v_muladd(rate, i - b, b));
         cv::v_store(th + x, cv::v_select(moving | is_fg, thr, updated_v(thr, diff, v_rise)));
         fg4[k] = cv::v_reinterpret_as_s32(any_fg);
@@ -321,7 +339,7 @@ void CollinsBackground::apply_rows(const cv::Mat1b& luma, const cv::Mat1f& thres
       fg[u] = any_fg ? 255 : 0;
       // Stationary: background follows (slowly where foreground); threshold only where
       // background. Moving: both kept.
-      const float rate = moving ? 0.0f : (any_fg ? 1 - a_fg : 1 - a);
+      const float rate = moving ? 0.0f : (any_fg ? 1 - a_fg : bg_rate ? bg_rate[u] : 1 - a);
       bg[u] = b + rate * (i - b);
       th[u] = (moving || is_fg) ? thr : updated(thr, diff, rise);
     }

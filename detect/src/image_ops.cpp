@@ -25,6 +25,21 @@ ColumnRuns column_runs(const cv::Mat1b& mask) {
   return runs;
 }
 
+ValueRuns value_runs(const cv::Mat1f& values, float skip) {
+  ValueRuns runs(std::size_t(values.rows));
+  for (int v = 0; v < values.rows; ++v) {
+    const float* row = values.ptr<float>(v);
+    for (int u = 0; u < values.cols;) {
+      const float value = row[u];
+      const int start = u;
+      while (u < values.cols && row[u] == value)
+        ++u;
+      if (value != skip) runs[std::size_t(v)].push_back({cv::Range(start, u), value});
+    }
+  }
+  return runs;
+}
+
 bool in_runs(const ColumnRuns& runs, cv::Point p) {
   if (p.y < 0 || std::size_t(p.y) >= runs.size()) return false;
   const auto& row = runs[std::size_t(p.y)];

@@ -233,6 +233,9 @@ class Method3 final : public MethodBase {
       // (AdaptationParams::far_thin_box_px).
       if (!parameter_maps().far_ground.empty())
         background_.set_wide_box(parameter_maps().far_ground, adaptation_params().far_thin_box_px);
+      // ... and slows the background's learning with the distance
+      // (AdaptationParams::slow_background_from_m).
+      background_.set_time_scale(parameter_maps().background_time_scale);
     }
   }
 
@@ -303,13 +306,17 @@ class Method3 final : public MethodBase {
            (p_.reject_returns > 0 && track.returned(std::size_t(p_.dynamics_steps)));
   }
 
-  // The growth test's span for this track: the far one where its lowest ground point lies on
-  // the far ground (AdaptationParams::far_growth_span_s; the adaptive variants with the motion
-  // adaptation), the base one elsewhere.
+  // Whether the track's lowest ground point lies on the far ground (ParameterMaps::far_ground:
+  // the adaptive variants with the motion adaptation).
+  bool on_far_ground(const Track& track) const {
+    return track.lowest_ground_px && in_runs(parameter_maps().far_ground, *track.lowest_ground_px);
+  }
+
+  // The growth test's span for this track: the far one on the far ground
+  // (AdaptationParams::far_growth_span_s), the base one elsewhere.
   double growth_span_s(const Track& track) const {
     const double far_span_s = adaptation_params().far_growth_span_s;
-    const bool far = far_span_s > 0 && track.lowest_ground_px &&
-                     in_runs(parameter_maps().far_ground, *track.lowest_ground_px);
+    const bool far = far_span_s > 0 && on_far_ground(track);
     return far ? far_span_s : p_.growth_span_s;
   }
 
@@ -421,11 +428,18 @@ class Method3 final : public MethodBase {
     v.keep = colour && texture && context_ok && c.bbox.height >= p_.min_height_px;
     v.pass = *v.keep && dynamic && !scattered(track) &&
              !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c);
-    v.withdraw = track.alarm_frames == 1 && stuck(track);
+    v.withdraw =
+        (track.alarm_frames == 1 && stuck(track)) ||
+        (adaptation_params().far_context_release > 0 && !context_ok && on_far_ground(track));
     return v;
   }
 
   int confirm_frames() const override { return int(p_.confirm_frames); }
+  // On the far ground an alarm is reported from the frame the motion adaptation says
+  // (AdaptationParams::far_report_frame), elsewhere at once.
+  int report_from_frame(const Track& track) const override {
+    return on_far_ground(track) ? int(adaptation_params().far_report_frame) : 1;
+  }
 
   Method3Params p_;
   CollinsBackground background_;

@@ -187,7 +187,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     track.alarm_frames = track.alarmed ? track.alarm_frames + 1 : 0;
     // A raised alarm stays while the track is seen and has not failed kReleaseFrames times in a
     // row, in both variants alike: clues flicker frame to frame on a plume that is still there.
-    r.alarm = track.alarmed;
+    r.alarm = track.alarmed && track.alarm_frames >= report_from_frame(track);
     out.regions.push_back(std::move(r));
   }
   std::vector<std::optional<cv::Point>> track_lowest;

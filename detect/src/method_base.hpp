@@ -66,6 +66,8 @@ class MethodBase : public Detector {
   virtual Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) = 0;
   // How many consecutive passing frames make an alarm.
   virtual int confirm_frames() const = 0;
+  // From which of its frames a raised alarm is reported (1 = at once).
+  virtual int report_from_frame(const Track&) const { return 1; }
   // Which planes the method reads (FrameInput leaves the others empty).
   virtual bool needs_luma() const { return true; }
   virtual bool needs_chroma() const { return false; }

@@ -41,6 +41,10 @@ ParamTable AdaptationParams::table() {
   t.add("far_thin_box_px", &far_thin_box_px);
   t.add("far_thin_box_from_m", &far_thin_box_from_m);
   t.add("far_growth_span_s", &far_growth_span_s);
+  t.add("slow_background_from_m", &slow_background_from_m);
+  t.add("slow_background_max", &slow_background_max);
+  t.add("far_report_frame", &far_report_frame);
+  t.add("far_context_release", &far_context_release);
   t.add("candidate_floor_px", &candidate_floor_px);
   t.add("growth_window_s", &growth_window_s);
   t.add("still_outline_cells", &still_outline_cells);

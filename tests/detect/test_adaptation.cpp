@@ -91,6 +91,59 @@ TEST_CASE("the motion adaptation marks the far ground where the thin-change box 
   CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true).far_ground.empty());
 }
 
+TEST_CASE("the motion adaptation slows the background in proportion to the distance", "[detect]") {
+  const cv::Size size(100, 20);
+  auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right
+  maps.pixel_class.rowRange(0, 5).setTo(pixel_class::sky);
+  maps.distance_m.rowRange(0, 5).setTo(std::numeric_limits<float>::quiet_NaN());
+  const AdaptationParams defaults;
+  const auto scale_of = [](const ParameterMaps& p, int u, int v) {
+    for (const ValueRun& run : p.background_time_scale[std::size_t(v)])
+      if (run.columns.start <= u && u < run.columns.end) return double(run.value);
+    return 1.0;  // no run: the base
+  };
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, defaults, true);
+  REQUIRE(p.background_time_scale.size() == 20);
+  for (int v = 0; v < 5; ++v)
+    CHECK(p.background_time_scale[std::size_t(v)].empty());  // the sky keeps the base
+  // Column u lies at 1000 + 9000 u / 99 m: the scale is D / 4 km within 1-2.5x, in 0.05 steps.
+  for (int u = 0; u < size.width; ++u) {
+    const double d = 1000.0 + 9000.0 * u / 99;
+    const double expected = std::round(std::clamp(d / defaults.slow_background_from_m, 1.0,
+                                                  defaults.slow_background_max) /
+                                       kTimeScaleStep) *
+                            kTimeScaleStep;
+    CAPTURE(u, d);
+    CHECK(scale_of(p, u, 12) == Approx(expected).margin(1e-6));
+  }
+  CHECK(scale_of(p, 10, 12) == 1.0);                       // 1.9 km
+  CHECK(scale_of(p, 55, 12) == Approx(1.5).margin(1e-6));  // 6 km
+  CHECK(scale_of(p, 99, 12) == Approx(2.5).margin(1e-6));  // 10 km: the cap
+  // Off: without the motion adaptation, or with a cap of 1.
+  CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true)
+            .background_time_scale.empty());
+  AdaptationParams no_cap;
+  no_cap.slow_background_max = 1;
+  CHECK(build_parameter_maps(maps, size, {}, no_cap, true).background_time_scale.empty());
+}
+
+TEST_CASE("value_runs keeps each row's stretches of one value other than the skipped one",
+          "[detect]") {
+  cv::Mat1f values(2, 8, 1.0f);
+  values(0, 2) = values(0, 3) = 1.5f;
+  values(0, 4) = 2.0f;
+  values(0, 7) = 1.5f;
+  const ValueRuns runs = value_runs(values, 1.0f);
+  REQUIRE(runs.size() == 2);
+  REQUIRE(runs[0].size() == 3);
+  CHECK(runs[0][0].columns == cv::Range(2, 4));
+  CHECK(runs[0][0].value == 1.5f);
+  CHECK(runs[0][1].columns == cv::Range(4, 5));
+  CHECK(runs[0][1].value == 2.0f);
+  CHECK(runs[0][2].columns == cv::Range(7, 8));  // a run that ends the row
+  CHECK(runs[1].empty());                        // all skipped
+}
+
 TEST_CASE("in_runs finds a pixel in its row's runs only", "[detect]") {
   cv::Mat1b mask(3, 10, std::uint8_t(0));
   mask(cv::Rect(2, 1, 3, 1)).setTo(255);  // row 1, columns 2-4
@@ -211,6 +264,38 @@ TEST_CASE("Collins' threshold outruns a slow brightening, the rise-limited one d
   CHECK(foreground_frames(2) >= 200);
 }
 
+TEST_CASE("a slower background keeps a slow brightening in the foreground", "[detect]") {
+  // Method 3's background and thin-change test; a 3-px column brightens by 1 grey every 3
+  // frames for 45 frames (a far plume's edge coming through the haze), then stays. Where it is
+  // not foreground the background follows it at (1 - alpha) / scale a frame, so the lag of B
+  // behind the ramp is the ramp's rate times the time constant: 7 grey at the base's 20 frames,
+  // 17 at 2.5x that (CollinsBackground::set_time_scale).
+  const auto foreground_frames = [](float time_scale) {
+    CollinsParams p{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};
+    p.thin_width_px = 9;
+    p.thin_rise_max = 1.25;
+    CollinsBackground background(p);
+    if (time_scale > 0) background.set_time_scale(value_runs(cv::Mat1f(20, 20, time_scale), 1.0f));
+    cv::RNG rng(5);
+    cv::Mat1b fg;
+    int pixel_frames = 0;  // foreground pixels of the column, summed over the frames
+    for (int k = 0; k < 120; ++k) {
+      cv::Mat1b frame(20, 20);
+      rng.fill(frame, cv::RNG::UNIFORM, 97, 104);  // 97-103: sensor noise of +-3 grey
+      frame(cv::Rect(9, 5, 3, 10)) += std::clamp(k - 60, 0, 45) / 3;
+      background.apply(frame, cv::Mat1f(), fg);
+      if (k > 60) pixel_frames += cv::countNonZero(fg(cv::Rect(9, 5, 3, 10)));
+    }
+    return pixel_frames;
+  };
+  // Of the column's 30 pixels over 59 frames (253 and 627 when written).
+  const int base = foreground_frames(0), slow = foreground_frames(2.5f);
+  CAPTURE(base, slow);
+  CHECK(foreground_frames(1.0f) == base);  // a scale of one is the base background
+  CHECK(base > 0);
+  CHECK(slow >= 2 * base);
+}
+
 TEST_CASE("the thin-change test's wide box finds a column wider than the base box", "[detect]") {
   // Method 3's background and thin-change test; a 15-px column brightens by 1.2 grey a frame for
   // 15 frames (a far plume wider than the 9-px box), then stays. Its centre's 9-px box lies
@@ -257,8 +342,15 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   // and 2 (ParameterMaps::far_ground): runs that end inside a row and at its ends.
   const bool with_wide_box = GENERATE(false, true);
   const int wide_px = GENERATE(19, 25);
-  CAPTURE(p.rise_max, p.thin_width_px, with_wide_box, wide_px);
+  // And with the background's time constant scaled per pixel (1-3x), or not.
+  const bool with_time_scale = GENERATE(false, true);
+  CAPTURE(p.rise_max, p.thin_width_px, with_wide_box, wide_px, with_time_scale);
   CollinsBackground background(p);
+  cv::Mat1f time_scale(size, 1.0f);
+  if (with_time_scale) {
+    cv::randu(time_scale, 1.0, 3.0);
+    background.set_time_scale(value_runs(time_scale, 1.0f));
+  }
   cv::Mat1b wide(size, std::uint8_t(0));
   if (with_wide_box) {
     wide(cv::Rect(30, 0, 50, 4)).setTo(255);
@@ -334,9 +426,9 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
           ++ties;
         }
         thin_only += thin_fg && !is_fg;
-        ref_b(v, u) =
-            moving ? b
-                   : b + float(is_fg || thin_fg ? 1 - p.alpha_foreground : 1 - p.alpha) * (i - b);
+        const float rate = is_fg || thin_fg ? float(1 - p.alpha_foreground)
+                                            : float((1 - p.alpha) / time_scale(v, u));
+        ref_b(v, u) = moving ? b : b + rate * (i - b);
         if (!moving && !is_fg) ref_t(v, u) = updated(ref_t(v, u), std::abs(i - b), p.rise_max);
         if (!moving && !thin_fg)
           ref_h(v, u) = fixed(updated(ref_h(v, u), std::abs(h[u]), p.thin_rise_max));

@@ -972,3 +972,76 @@ TEST_CASE("Method 3 adaptive: on far ground the growth test reads a shorter span
   CHECK((far_base < 0 || far_default < far_base));
   CHECK(first_alarm(1000, 2000, far_span_s) == first_alarm(1000, 2000, 0));
 }
+
+namespace {
+
+// A Method 3 adaptive detector with only the motion adaptation, on flat maps near_m-far_m
+// away, with the given adaptation parameters.
+std::unique_ptr<Detector> far_ground_m3(double near_m, double far_m, const AdaptationParams& a) {
+  DetectorConfig c;
+  c.method = Method::m3;
+  c.variant = Variant::adaptive;
+  c.adaptations = AdaptationSwitches::none();
+  c.adaptations.motion_threshold = true;
+  c.adaptation_params = a;
+  return make_detector(c, flat_maps(kSize, 2.0, 0.6, near_m, far_m));
+}
+
+}  // namespace
+
+TEST_CASE("Method 3 adaptive: on far ground an alarm is reported from its second frame",
+          "[detect][adaptive]") {
+  // AdaptationParams::far_report_frame: its first frame is not shown; on near ground it is.
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const auto first_alarm = [&](double near_m, double far_m, double report_frame) {
+    AdaptationParams a;
+    a.far_report_frame = report_frame;
+    auto d = far_ground_m3(near_m, far_m, a);
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(plume_frame(bg, k, 0.65), k).regions)
+        if (r.alarm && r.bbox.contains(kSource)) return k;
+    return -1;
+  };
+  const int far_at_once = first_alarm(10000, 12000, 1);
+  CAPTURE(far_at_once);
+  REQUIRE(far_at_once >= 0);
+  CHECK(first_alarm(10000, 12000, 2) == far_at_once + 1);
+  CHECK(first_alarm(1000, 2000, 2) == first_alarm(1000, 2000, 1));
+}
+
+TEST_CASE("Method 3 adaptive: on far ground an alarm goes once its region stops lifting",
+          "[detect][adaptive]") {
+  // A plume grows from frame 10 on and raises the alarm; from frame 30 the same disk is dark
+  // (grey 40: the edge of a cloud shadow where the plume was), so that its region no longer
+  // lifts the land and fails Method 3's context. With AdaptationParams::far_context_release
+  // the alarm goes on far ground as soon as the running mean shows the dark disk (2 frames
+  // when written); without it, or on near ground, it holds for the frames a raised alarm rides
+  // out failing clues (9).
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const auto alarm_frames_after = [&](double near_m, double far_m, double release) {
+    AdaptationParams a;
+    a.far_context_release = release;
+    auto d = far_ground_m3(near_m, far_m, a);
+    int alarmed_before = 0, alarmed_after = 0;
+    for (int k = 0; k < 40; ++k) {
+      const int radius = 8 + (std::min(k, 30) - 10) / 2;
+      const cv::Point centre(kSource.x, kBaseRow - radius);
+      cv::Mat frame = k < 10   ? bg
+                      : k < 30 ? vigil::test::with_plume(bg, centre, radius, 0.65)
+                               : vigil::test::with_plume(bg, centre, radius, 0.65, 40);
+      bool alarm = false;
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        alarm = alarm || (r.alarm && r.bbox.contains(kSource));
+      (k < 30 ? alarmed_before : alarmed_after) += alarm;
+    }
+    CAPTURE(near_m, release, alarmed_before, alarmed_after);
+    REQUIRE(alarmed_before > 0);
+    return alarmed_after;
+  };
+  const int far_released = alarm_frames_after(10000, 12000, 1);
+  const int far_held = alarm_frames_after(10000, 12000, 0);
+  CAPTURE(far_released, far_held);
+  CHECK(far_released <= 3);
+  CHECK(far_held >= far_released + 5);
+  CHECK(alarm_frames_after(1000, 2000, 1) == alarm_frames_after(1000, 2000, 0));
+}

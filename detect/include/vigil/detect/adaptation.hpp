@@ -35,7 +35,16 @@ struct ParameterMaps {
   // thin-change test's box is AdaptationParams::far_thin_box_px wide. Empty when the motion
   // adaptation is off.
   ColumnRuns far_ground;
+  // The background's time constant per pixel in multiples of the method's, where it is not 1:
+  // D / AdaptationParams::slow_background_from_m on ground (land or water) D away, within 1 to
+  // AdaptationParams::slow_background_max, in steps of kTimeScaleStep; 1 in the sky. Empty
+  // when the motion adaptation is off or the cap is 1.
+  ValueRuns background_time_scale;
 };
+
+// The step of ParameterMaps::background_time_scale: 0.05 of the base's time constant, 1 frame
+// at Method 3's 20, finer than any choice the grid of docs/EVALUATION.md tells apart.
+inline constexpr double kTimeScaleStep = 0.05;
 
 ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
                                    const AdaptationSwitches& switches,

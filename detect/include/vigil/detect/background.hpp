@@ -66,6 +66,10 @@ class CollinsBackground {
   // Where `wide` runs, the thin-change test's box is wide_px wide instead of thin_width_px (the
   // adaptive variants: ParameterMaps::far_ground). Empty: thin_width_px everywhere.
   void set_wide_box(ColumnRuns wide, double wide_px);
+  // The background's time constant per pixel in multiples of alpha's, where it is not one
+  // (ParameterMaps::background_time_scale): there its update rate where stationary and
+  // background is (1 - alpha) / scale. Empty: alpha everywhere.
+  void set_time_scale(ValueRuns scale);
   const cv::Mat1f& background() const { return background_; }
   bool initialised() const { return !background_.empty(); }
   // The frame before the last one applied (I_n-1 after apply(I_n)).
@@ -74,6 +78,8 @@ class CollinsBackground {
  private:
   CollinsParams params_;
   cv::Mat1f background_, threshold_;
+  ValueRuns time_scale_;
+  std::vector<float> background_rate_;  // a row's 1 - update weight, where time_scale_ has runs
   cv::Mat1b previous_, before_previous_;
   cv::Mat1w thin_threshold_;  // H_n in 1/256 grey, only with the thin-change test
   std::vector<float> ones_;   // the scale of a row when none is given
@@ -87,6 +93,8 @@ class CollinsBackground {
   template <bool kThin>
   void apply_rows(const cv::Mat1b& luma, const cv::Mat1f& threshold_scale, float gain,
                   cv::Mat1b& foreground);
+  // Row v's background update rates where the time scale has runs there; nullptr where not.
+  const float* background_rate_row(int v, int cols);
   void thin_change_row(const std::uint8_t* in, const float* bg, const float* th, const float* scale,
                        float gain, int v, int cols);
 };

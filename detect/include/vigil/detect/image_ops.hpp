@@ -25,6 +25,16 @@ ColumnRuns column_runs(const cv::Mat1b& mask);
 // Whether pixel p lies in one of the runs of its row (false for empty runs or a row beyond them).
 bool in_runs(const ColumnRuns& runs, cv::Point p);
 
+// Per row, the runs of pixels that share one value other than `skip`, left to right: a map
+// that is constant over long stretches (a quantised function of the distance), kept in a few
+// bytes a run instead of four a pixel.
+struct ValueRun {
+  cv::Range columns;
+  float value = 0;
+};
+using ValueRuns = std::vector<std::vector<ValueRun>>;
+ValueRuns value_runs(const cv::Mat1f& values, float skip);
+
 // Grey levels in 16-bit fixed point, 1/256 of a grey level per unit (up to 256 grey): Method 3's
 // running mean and the thin-change test's threshold are kept so, at half a float plane's memory.
 inline constexpr int kGreyFixedShift = 8;

@@ -92,6 +92,37 @@ struct AdaptationParams {
   // 0.760, 0.759; 0.757 at 8 s) the shortest that raises no false-alarm frame; at 3 and 4 s
   // seed 1's glitter at 9.4 km raises 3 frames, at the edge of that seed's allowance.
   double far_growth_span_s = 5.0;
+  // With the motion adaptation, Method 3's background learns more slowly with the distance (our
+  // choice, twenty-fifth pass, docs/EVALUATION.md): its time constant, 1 / (1 - alpha) frames
+  // (20 at Method 3's 0.95), is D / slow_background_from_m times longer on ground D away, from
+  // 1x up to slow_background_max. A plume D away adds its pixels at a rate ~ 1/D, and each of
+  // its new pixels brightens over ~D / v seconds as the smoke's edge crosses it; where the
+  // background follows that brightening within the threshold, its lag (the brightening's rate
+  // times the time constant) never shows. Scaled in proportion to D, the lag of a far plume's
+  // edge is what a near one's is. 4 km, 2.5x (50 frames, alpha 0.98 from 10 km on): the best
+  // Method 3 adaptive MCC over seeds 1-4 of a grid of starts 2-10 km and caps 2-3x, in
+  // proportion or as one step, with far_report_frame 2 (0.770; cd 0.773, fa 0.0007, against
+  // 0.759, 0.762, 0.0013 without), every Method 3 target kept on seed 1 and seeds 1-4; at 2x and
+  // 3x seed 1's far land, where cloud shadows leave it, raises 12 and 20 false-alarm frames.
+  // The sky keeps the base (clouds pass). On land only, not on water too, seed 1 raises 8
+  // false-alarm frames, not 2.
+  double slow_background_from_m = 4000.0;
+  double slow_background_max = 2.5;
+  // With the motion adaptation, the slower far background has two guards (our choice,
+  // twenty-fifth pass). With it, far patches of 2-8 px at the edges of cloud shadows that
+  // leave the land raise alarms (seed 1, which allows 3 false-alarm frames: 6-11):
+  // - An alarm Method 3 raises on the far ground is reported from its second frame: on its
+  //   first, Method 3's withdrawal of a region stuck in place (Verdict::withdraw) has not yet
+  //   had its look, and patches that flicker between 2 and 4-8 px are withdrawn there. Every
+  //   far plume's first alarm comes a frame later (seeds 1-4: cd 0.777 -> 0.773). 1 = at once.
+  // - On the far ground a raised alarm whose region fails Method 3's context (it no longer
+  //   lifts the land: a shadow's edge that darkens again) is released at once, not after the
+  //   10 failing frames (kReleaseFrames) a raised alarm otherwise rides out. Over seeds 1-4,
+  //   of the alarm regions on far ground that are on smoke, 3191 pass the context and none
+  //   fails it; of those off smoke, 9 fail it. Seed 1's shadow edge (clear21, 9 frames) goes
+  //   and no smoke frame is lost. 0 = off.
+  double far_report_frame = 2.0;
+  double far_context_release = 1.0;
   // With the min-area rule, the method's pixel minimum for a candidate gives way to the 30 m^2
   // minimum where that admits smaller regions (§5: "a threshold, defined by the number of
   // pixels" is replaced by one in metres): a candidate of fewer pixels than the method's minimum
