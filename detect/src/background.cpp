@@ -106,6 +106,9 @@ void CollinsBackground::set_time_scale(ValueRuns scale) {
   time_scale_ = std::move(scale);
 }
 
+// Filled again for every row of every frame: the rates as a float plane would cost 8 MB at
+// 1080p and put Method 3's detector over its 64 MB; the fill is a few stores per pixel of the
+// rows that hold far ground.
 const float* CollinsBackground::background_rate_row(int v, int cols) {
   if (std::size_t(v) >= time_scale_.size() || time_scale_[std::size_t(v)].empty()) return nullptr;
   background_rate_.assign(std::size_t(cols), float(1 - params_.alpha));

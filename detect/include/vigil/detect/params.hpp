@@ -102,8 +102,10 @@ struct AdaptationParams {
   // edge is what a near one's is. 4 km, 2.5x (50 frames, alpha 0.98 from 10 km on): the best
   // Method 3 adaptive MCC over seeds 1-4 of a grid of starts 2-10 km and caps 2-3x, in
   // proportion or as one step, with far_report_frame 2 (0.770; cd 0.773, fa 0.0007, against
-  // 0.759, 0.762, 0.0013 without), every Method 3 target kept on seed 1 and seeds 1-4; at 2x and
-  // 3x seed 1's far land, where cloud shadows leave it, raises 12 and 20 false-alarm frames.
+  // 0.759, 0.762, 0.0013 without), every Method 3 target kept on seed 1 and seeds 1-4. The
+  // false alarms are fragile in these numbers: with both guards below, at 2x seed 3's shadow
+  // band comes back (6 frames) and at 3x seed 1's far land, where cloud shadows leave it,
+  // raises 9 (3 allowed); without the guards, 12-26 at 2-3x.
   // The sky keeps the base (clouds pass). On land only, not on water too, seed 1 raises 8
   // false-alarm frames, not 2.
   double slow_background_from_m = 4000.0;
