@@ -976,9 +976,11 @@ TEST_CASE("Method 3 adaptive: on far ground the growth test reads a shorter span
 namespace {
 
 // A Method 3 adaptive detector with only the motion adaptation, on flat maps near_m-far_m
-// away, with the given adaptation parameters.
-std::unique_ptr<Detector> far_ground_m3(double near_m, double far_m, const AdaptationParams& a) {
+// away, with the given adaptation parameters and base overrides.
+std::unique_ptr<Detector> far_ground_m3(double near_m, double far_m, const AdaptationParams& a,
+                                        const std::map<std::string, double>& overrides = {}) {
   DetectorConfig c;
+  c.overrides = overrides;
   c.method = Method::m3;
   c.variant = Variant::adaptive;
   c.adaptations = AdaptationSwitches::none();
@@ -1044,4 +1046,47 @@ TEST_CASE("Method 3 adaptive: on far ground an alarm goes once its region stops 
   CHECK(far_released <= 3);
   CHECK(far_held >= far_released + 5);
   CHECK(alarm_frames_after(1000, 2000, 1) == alarm_frames_after(1000, 2000, 0));
+}
+
+TEST_CASE("Method 3 adaptive: on far ground an alarm is kept on a flatter region",
+          "[detect][adaptive]") {
+  // A plume grows from frame 10 on and raises the alarm; from frame 30 on it is a grey layer
+  // 1 px high at its base (a far plume spread flat in calm air), on a band of flat land (so
+  // that its texture and colour pass), which the pre-filter and the running mean segment 3 px
+  // high. With Method 3's height rule at 4 px here (min_height_px; 3 by default, where the
+  // layer would pass it), the layer fails it from frame 30 on: with
+  // AdaptationParams::far_keep_height_px at 3 (2 by default) the far alarm stays; at the
+  // method's minimum (0), or on near ground, it goes after the frames a raised alarm rides out
+  // failing clues (30 and 17 of the 30 frames when written).
+  cv::Mat bg = vigil::test::textured_background(kSize);
+  bg(cv::Rect(0, kSource.y - 4, kSize.width, 9)).setTo(cv::Scalar(100, 110, 105));
+  const auto alarm_frames_after = [&](double near_m, double far_m, double keep_height_px) {
+    AdaptationParams a;
+    a.far_keep_height_px = keep_height_px;
+    auto d = far_ground_m3(near_m, far_m, a, {{"min_height_px", 4}});
+    int alarmed_before = 0, alarmed_after = 0;
+    for (int k = 0; k < 60; ++k) {
+      const int radius = 8 + (std::min(k, 30) - 10) / 2;
+      cv::Mat frame = bg.clone();
+      if (k >= 10 && k < 30) {
+        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
+      } else if (k >= 30) {
+        const cv::Rect layer(kSource.x - radius, kSource.y, 2 * radius, 1);
+        cv::Mat grey(layer.size(), frame.type(), cv::Scalar(185, 185, 185));
+        cv::addWeighted(frame(layer), 0.35, grey, 0.65, 0, frame(layer));
+      }
+      bool alarm = false;
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        alarm = alarm || (r.alarm && r.bbox.contains(kSource));
+      (k < 30 ? alarmed_before : alarmed_after) += alarm;
+    }
+    CAPTURE(near_m, keep_height_px, alarmed_before, alarmed_after);
+    REQUIRE(alarmed_before > 0);
+    return alarmed_after;
+  };
+  const int far_kept = alarm_frames_after(10000, 12000, 3);
+  const int far_base = alarm_frames_after(10000, 12000, 0);
+  CAPTURE(far_kept, far_base);
+  CHECK(far_kept >= far_base + 10);
+  CHECK(alarm_frames_after(1000, 2000, 3) == alarm_frames_after(1000, 2000, 0));
 }
