@@ -372,6 +372,10 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
   int thin_only = 0;  // pixels found by the thin-change test alone
   int ties = 0;  // pixels within kTieGrey of a threshold that the code and the reference part on
   constexpr float kTieGrey = 0.01f;
+  // H is kept in 1/256 grey, and its update is rounded to that each frame: where the code's
+  // float arithmetic rounds apart from the reference's (NEON's fused multiply-add on the mast),
+  // the two H part by a step now and then, and 95 % of each step stays. Within 4 steps.
+  constexpr float kThinTieGrey = 4.0f / 256;
   for (int k = 0; k < 25; ++k) {
     cv::Mat1b frame(size);
     rng.fill(frame, cv::RNG::UNIFORM, 90, 110);
@@ -419,7 +423,7 @@ TEST_CASE("the vectorised Collins update equals the formulas pixel for pixel", "
                         << ref_h(v, u) * scale(v, u));
           const bool tie_first = std::abs(std::abs(i - b) - t) < kTieGrey;
           const bool tie_thin = p.thin_width_px > 0 &&
-                                std::abs(std::abs(h[u]) - ref_h(v, u) * scale(v, u)) < kTieGrey;
+                                std::abs(std::abs(h[u]) - ref_h(v, u) * scale(v, u)) < kThinTieGrey;
           REQUIRE((tie_first || tie_thin));
           (tie_thin ? thin_fg : is_fg) = fg_now;
           REQUIRE(fg_now == (is_fg || thin_fg));
