@@ -425,13 +425,12 @@ class Method3 final : public MethodBase {
     // its segmented region stops growing in 3 of 4 steps and the alarm would be released while
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
     // (docs/EVALUATION_HISTORY.md).
-    // A raised alarm on the far ground is kept on a flatter region
-    // (AdaptationParams::far_keep_height_px).
-    const double far_keep_height_px = adaptation_params().far_keep_height_px;
-    const double keep_height_px = far_keep_height_px > 0 && on_far_ground(track)
-                                      ? std::min(far_keep_height_px, p_.min_height_px)
-                                      : p_.min_height_px;
-    v.keep = colour && texture && context_ok && c.bbox.height >= keep_height_px;
+    // On the far ground the height rule asks less (AdaptationParams::far_min_height_px).
+    const double far_min_height_px = adaptation_params().far_min_height_px;
+    const double min_height_px = far_min_height_px > 0 && on_far_ground(track)
+                                     ? std::min(far_min_height_px, p_.min_height_px)
+                                     : p_.min_height_px;
+    v.keep = colour && texture && context_ok && c.bbox.height >= min_height_px;
     v.pass = *v.keep && dynamic && !scattered(track) &&
              !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c);
     v.withdraw =

@@ -45,7 +45,7 @@ ParamTable AdaptationParams::table() {
   t.add("slow_background_max", &slow_background_max);
   t.add("far_report_frame", &far_report_frame);
   t.add("far_context_release", &far_context_release);
-  t.add("far_keep_height_px", &far_keep_height_px);
+  t.add("far_min_height_px", &far_min_height_px);
   t.add("candidate_floor_px", &candidate_floor_px);
   t.add("growth_window_s", &growth_window_s);
   t.add("still_outline_cells", &still_outline_cells);

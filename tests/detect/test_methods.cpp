@@ -1048,21 +1048,21 @@ TEST_CASE("Method 3 adaptive: on far ground an alarm goes once its region stops 
   CHECK(alarm_frames_after(1000, 2000, 1) == alarm_frames_after(1000, 2000, 0));
 }
 
-TEST_CASE("Method 3 adaptive: on far ground an alarm is kept on a flatter region",
-          "[detect][adaptive]") {
+TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect][adaptive]") {
   // A plume grows from frame 10 on and raises the alarm; from frame 30 on it is a grey layer
   // 1 px high at its base (a far plume spread flat in calm air), on a band of flat land (so
   // that its texture and colour pass), which the pre-filter and the running mean segment 3 px
   // high. With Method 3's height rule at 4 px here (min_height_px; 3 by default, where the
   // layer would pass it), the layer fails it from frame 30 on: with
-  // AdaptationParams::far_keep_height_px at 3 (2 by default) the far alarm stays; at the
+  // AdaptationParams::far_min_height_px at 3 (2 by default) the far alarm stays (the rule also
+  // holds for raising an alarm there, which this scene does not reach); at the
   // method's minimum (0), or on near ground, it goes after the frames a raised alarm rides out
   // failing clues (30 and 17 of the 30 frames when written).
   cv::Mat bg = vigil::test::textured_background(kSize);
   bg(cv::Rect(0, kSource.y - 4, kSize.width, 9)).setTo(cv::Scalar(100, 110, 105));
   const auto alarm_frames_after = [&](double near_m, double far_m, double keep_height_px) {
     AdaptationParams a;
-    a.far_keep_height_px = keep_height_px;
+    a.far_min_height_px = keep_height_px;
     auto d = far_ground_m3(near_m, far_m, a, {{"min_height_px", 4}});
     int alarmed_before = 0, alarmed_after = 0;
     for (int k = 0; k < 60; ++k) {
