@@ -425,17 +425,18 @@ class Method3 final : public MethodBase {
     // its segmented region stops growing in 3 of 4 steps and the alarm would be released while
     // the smoke is still there. Pooled over four seeds: cd +0.039 standard, +0.067 adaptive
     // (docs/EVALUATION_HISTORY.md).
-    // On the far ground the height rule asks less (AdaptationParams::far_min_height_px).
-    const double far_min_height_px = adaptation_params().far_min_height_px;
-    const double min_height_px = far_min_height_px > 0 && on_far_ground(track)
-                                     ? std::min(far_min_height_px, p_.min_height_px)
+    // On the far ground the height rule asks less (AdaptationParams::far_min_height_px), and a
+    // raised alarm whose region no longer lifts the land goes at once (far_context_release).
+    const AdaptationParams& far = adaptation_params();
+    const bool on_far = on_far_ground(track);
+    const double min_height_px = far.far_min_height_px > 0 && on_far
+                                     ? std::min(far.far_min_height_px, p_.min_height_px)
                                      : p_.min_height_px;
     v.keep = colour && texture && context_ok && c.bbox.height >= min_height_px;
     v.pass = *v.keep && dynamic && !scattered(track) &&
              !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c);
-    v.withdraw =
-        (track.alarm_frames == 1 && stuck(track)) ||
-        (adaptation_params().far_context_release > 0 && !context_ok && on_far_ground(track));
+    v.withdraw = (track.alarm_frames == 1 && stuck(track)) ||
+                 (far.far_context_release > 0 && !context_ok && on_far);
     return v;
   }
 

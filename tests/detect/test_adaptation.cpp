@@ -236,6 +236,34 @@ TEST_CASE("an exposure step over the whole frame is not motion, the same step in
   CHECK(fg(45, 45) == 255);
 }
 
+namespace {
+
+// Foreground pixels of `counted` summed over frames 61-119 of 120 frames of noise (97-103:
+// sensor noise of +-3 grey) of the given size, with `lifted` raised by lift_grey(k) grey on
+// frame k.
+template <class Lift>
+int ramp_foreground_frames(CollinsBackground& background, cv::Size size, cv::Rect lifted,
+                           cv::Rect counted, Lift lift_grey) {
+  cv::RNG rng(5);
+  cv::Mat1b fg;
+  int pixel_frames = 0;
+  for (int k = 0; k < 120; ++k) {
+    cv::Mat1b frame(size);
+    rng.fill(frame, cv::RNG::UNIFORM, 97, 104);
+    frame(lifted) += lift_grey(k);
+    background.apply(frame, cv::Mat1f(), fg);
+    if (k > 60) pixel_frames += cv::countNonZero(fg(counted));
+  }
+  return pixel_frames;
+}
+
+// 1.2 grey a frame for 15 frames from frame 60 on, then held: a far, calm plume's column.
+int ramp_of_15_frames(int k) {
+  return int(std::lround(1.2 * std::clamp(k - 60, 0, 15)));
+}
+
+}  // namespace
+
 TEST_CASE("Collins' threshold outruns a slow brightening, the rise-limited one does not",
           "[detect]") {
   // Method 3's background; a pixel block brightens by 1.2 grey a frame for 15 frames (a far,
@@ -246,18 +274,8 @@ TEST_CASE("Collins' threshold outruns a slow brightening, the rise-limited one d
     CollinsParams p{0.95, 0.995, 5.0, 6.0, 2.0, 60.0, true};
     p.rise_max = rise_max;
     CollinsBackground background(p);
-    cv::RNG rng(5);
-    cv::Mat1b fg;
-    int pixel_frames = 0;  // foreground pixels of the block, summed over the frames
-    for (int k = 0; k < 120; ++k) {
-      cv::Mat1b frame(20, 20);
-      rng.fill(frame, cv::RNG::UNIFORM, 97, 104);  // 97-103: sensor noise of +-3 grey
-      const int lift = int(std::lround(1.2 * std::clamp(k - 60, 0, 15)));
-      frame(cv::Rect(8, 5, 4, 10)) += lift;
-      background.apply(frame, cv::Mat1f(), fg);
-      if (k > 60) pixel_frames += cv::countNonZero(fg(cv::Rect(8, 5, 4, 10)));
-    }
-    return pixel_frames;
+    const cv::Rect block(8, 5, 4, 10);
+    return ramp_foreground_frames(background, {20, 20}, block, block, ramp_of_15_frames);
   };
   // Of the block's 40 pixels over 59 frames: Collins' threshold lets through noise specks only.
   CHECK(foreground_frames(0) <= 10);
@@ -276,17 +294,9 @@ TEST_CASE("a slower background keeps a slow brightening in the foreground", "[de
     p.thin_rise_max = 1.25;
     CollinsBackground background(p);
     if (time_scale > 0) background.set_time_scale(value_runs(cv::Mat1f(20, 20, time_scale), 1.0f));
-    cv::RNG rng(5);
-    cv::Mat1b fg;
-    int pixel_frames = 0;  // foreground pixels of the column, summed over the frames
-    for (int k = 0; k < 120; ++k) {
-      cv::Mat1b frame(20, 20);
-      rng.fill(frame, cv::RNG::UNIFORM, 97, 104);  // 97-103: sensor noise of +-3 grey
-      frame(cv::Rect(9, 5, 3, 10)) += std::clamp(k - 60, 0, 45) / 3;
-      background.apply(frame, cv::Mat1f(), fg);
-      if (k > 60) pixel_frames += cv::countNonZero(fg(cv::Rect(9, 5, 3, 10)));
-    }
-    return pixel_frames;
+    const cv::Rect column(9, 5, 3, 10);
+    return ramp_foreground_frames(background, {20, 20}, column, column,
+                                  [](int k) { return std::clamp(k - 60, 0, 45) / 3; });
   };
   // Of the column's 30 pixels over 59 frames (253 and 627 when written).
   const int base = foreground_frames(0), slow = foreground_frames(2.5f);
@@ -313,17 +323,7 @@ TEST_CASE("the thin-change test's wide box finds a column wider than the base bo
       far(cv::Rect(30, 0, 40, 6)).setTo(255);
       background.set_wide_box(column_runs(far), 19);
     }
-    cv::RNG rng(5);
-    cv::Mat1b fg;
-    int pixel_frames = 0;
-    for (int k = 0; k < 120; ++k) {
-      cv::Mat1b frame(6, 103);
-      rng.fill(frame, cv::RNG::UNIFORM, 97, 104);
-      frame(column) += int(std::lround(1.2 * std::clamp(k - 60, 0, 15)));
-      background.apply(frame, cv::Mat1f(), fg);
-      if (k > 60) pixel_frames += cv::countNonZero(fg(centre));
-    }
-    return pixel_frames;
+    return ramp_foreground_frames(background, {103, 6}, column, centre, ramp_of_15_frames);
   };
   // Of the centre's 12 pixels over 59 frames.
   CHECK(centre_pixel_frames(false) == 0);

@@ -989,6 +989,23 @@ std::unique_ptr<Detector> far_ground_m3(double near_m, double far_m, const Adapt
   return make_detector(c, flat_maps(kSize, 2.0, 0.6, near_m, far_m));
 }
 
+// Frames on which an alarm region contains the source, before and from switch_frame on, over
+// `frames` frames of frame_at(k) with noise.
+struct AlarmSplit {
+  int before = 0, after = 0;
+};
+template <class FrameAt>
+AlarmSplit alarm_frames_split(Detector& d, int frames, int switch_frame, FrameAt frame_at) {
+  AlarmSplit split;
+  for (int k = 0; k < frames; ++k) {
+    bool alarm = false;
+    for (const auto& r : d.process(vigil::test::with_noise(frame_at(k), k), k).regions)
+      alarm = alarm || (r.alarm && r.bbox.contains(kSource));
+    (k < switch_frame ? split.before : split.after) += alarm;
+  }
+  return split;
+}
+
 }  // namespace
 
 TEST_CASE("Method 3 adaptive: on far ground an alarm is reported from its second frame",
@@ -1024,21 +1041,16 @@ TEST_CASE("Method 3 adaptive: on far ground an alarm goes once its region stops 
     AdaptationParams a;
     a.far_context_release = release;
     auto d = far_ground_m3(near_m, far_m, a);
-    int alarmed_before = 0, alarmed_after = 0;
-    for (int k = 0; k < 40; ++k) {
+    const AlarmSplit alarmed = alarm_frames_split(*d, 40, 30, [&](int k) {
       const int radius = 8 + (std::min(k, 30) - 10) / 2;
       const cv::Point centre(kSource.x, kBaseRow - radius);
-      cv::Mat frame = k < 10   ? bg
-                      : k < 30 ? vigil::test::with_plume(bg, centre, radius, 0.65)
-                               : vigil::test::with_plume(bg, centre, radius, 0.65, 40);
-      bool alarm = false;
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-        alarm = alarm || (r.alarm && r.bbox.contains(kSource));
-      (k < 30 ? alarmed_before : alarmed_after) += alarm;
-    }
-    CAPTURE(near_m, release, alarmed_before, alarmed_after);
-    REQUIRE(alarmed_before > 0);
-    return alarmed_after;
+      return k < 10   ? bg
+             : k < 30 ? vigil::test::with_plume(bg, centre, radius, 0.65)
+                      : vigil::test::with_plume(bg, centre, radius, 0.65, 40);
+    });
+    CAPTURE(near_m, release, alarmed.before, alarmed.after);
+    REQUIRE(alarmed.before > 0);
+    return alarmed.after;
   };
   const int far_released = alarm_frames_after(10000, 12000, 1);
   const int far_held = alarm_frames_after(10000, 12000, 0);
@@ -1064,8 +1076,7 @@ TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect
     AdaptationParams a;
     a.far_min_height_px = keep_height_px;
     auto d = far_ground_m3(near_m, far_m, a, {{"min_height_px", 4}});
-    int alarmed_before = 0, alarmed_after = 0;
-    for (int k = 0; k < 60; ++k) {
+    const AlarmSplit alarmed = alarm_frames_split(*d, 60, 30, [&](int k) {
       const int radius = 8 + (std::min(k, 30) - 10) / 2;
       cv::Mat frame = bg.clone();
       if (k >= 10 && k < 30) {
@@ -1075,14 +1086,11 @@ TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect
         cv::Mat grey(layer.size(), frame.type(), cv::Scalar(185, 185, 185));
         cv::addWeighted(frame(layer), 0.35, grey, 0.65, 0, frame(layer));
       }
-      bool alarm = false;
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-        alarm = alarm || (r.alarm && r.bbox.contains(kSource));
-      (k < 30 ? alarmed_before : alarmed_after) += alarm;
-    }
-    CAPTURE(near_m, keep_height_px, alarmed_before, alarmed_after);
-    REQUIRE(alarmed_before > 0);
-    return alarmed_after;
+      return frame;
+    });
+    CAPTURE(near_m, keep_height_px, alarmed.before, alarmed.after);
+    REQUIRE(alarmed.before > 0);
+    return alarmed.after;
   };
   const int far_kept = alarm_frames_after(10000, 12000, 3);
   const int far_base = alarm_frames_after(10000, 12000, 0);
