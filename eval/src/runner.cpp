@@ -31,7 +31,7 @@ void write_region_rows(std::ostream& csv, std::size_t frame, double t_s,
     if (!near_smoke.empty()) csv << cv::countNonZero(near_smoke(r.bbox) & r.mask);
     csv << "," << int(r.alarm) << "," << detect::stage_names(r.stages_passed) << ","
         << r.area_min_m2 << "," << r.distance_median_m << "," << r.ground_distance_m << ","
-        << r.foot_fri << "," << r.score << "\n";
+        << r.foot_fri << "," << r.mean_fri << "," << r.score << "\n";
   }
 }
 
@@ -68,7 +68,7 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         if (options.region_trace) {
           regions_csv.open(*out_dir / "regions.csv");
           regions_csv << "frame,t_s,track,x,y,width,height,pixels,on_smoke_px,alarm,stages,"
-                         "area_min_m2,distance_median_m,ground_distance_m,foot_fri,score\n";
+                         "area_min_m2,distance_median_m,ground_distance_m,foot_fri,mean_fri,score\n";
         }
       }
       for (std::size_t k = 0; k < d.frames.size(); ++k) {

@@ -263,9 +263,11 @@ TEST_CASE("Method 3: a growing patch that drifts sideways, as a cloud shadow doe
     }
     return n;
   };
-  CHECK(alarms(1) == 0);
+  CHECK(alarms(0) == 0);  // the default
   // Its region grows in every step with its trail, top rising: only the young track's box that
-  // must hold its box of 3 s before keeps it from passing early.
+  // must hold its box of 2 s before keeps it from passing early. Over 2 s the trail's left
+  // edge moves by 1 px, and a slack of 1 px lets it pass.
+  CHECK(alarms(1) > 0);
   CHECK(alarms(1000) > 0);
 }
 
@@ -299,24 +301,50 @@ FirstAlarm first_alarm_on_plume(const std::map<std::string, double>& overrides,
 TEST_CASE("Method 3: a plume growing in place in every step is alarmed before its track is 8 s old",
           "[detect][m3]") {
   const auto every_second = [](int k) { return 8 + std::max(k - 10, 0); };  // 1 px/s, upwards
-  const auto first_alarm = [&](double young_span_s) {
-    return first_alarm_on_plume({{"young_span_s", young_span_s}, {"confirm_frames", 2}},
-                                every_second);
+  const auto first_alarm = [&](double young_span_s, double young_steps) {
+    return first_alarm_on_plume(
+        {{"young_span_s", young_span_s}, {"young_steps", young_steps}, {"confirm_frames", 2}},
+        every_second);
   };
-  const FirstAlarm without = first_alarm(0), young = first_alarm(3);
-  CAPTURE(young.alarm, young.seen, without.alarm);
+  const FirstAlarm without = first_alarm(0, 3), young = first_alarm(2, 3), four = first_alarm(3, 4);
+  CAPTURE(young.alarm, young.seen, four.alarm, four.seen, without.alarm);
   REQUIRE(young.alarm >= 10);
   REQUIRE(young.seen >= 10);
+  REQUIRE(four.seen == young.seen);
   REQUIRE(without.alarm >= 10);
-  // With the young span the dynamics pass on the track's 4th observation, this frame's
-  // included, and the 2nd confirming frame raises the alarm on the 5th: 4 frames after the
-  // region is first seen (5 when the dynamics read only the frames before this one).
-  CHECK(young.alarm - young.seen == 4);
+  // With the young path (the default: 3 observations over 2 s) the dynamics pass on the
+  // track's 3rd observation, this frame's included, and the 2nd confirming frame raises the
+  // alarm on the 4th: 3 frames after the region is first seen.
+  CHECK(young.alarm - young.seen == 3);
+  // Reading 4 observations over 3 s (until the twenty-sixth pass), a frame later.
+  CHECK(four.alarm - four.seen == 4);
   // Without it the track must be 8 s old first.
   CHECK(without.alarm >= 10 + 9);
   // The cost: a lasting change's edge that grows in place in every step for 6 s, top rising,
   // passes as one too, and the standard variant keeps the alarm once the patch holds still.
-  CHECK(method3_patch_alarms(still_patch_frame, "young_span_s", 3) > 0);
+  CHECK(method3_patch_alarms(still_patch_frame, "young_span_s", 2) > 0);
+}
+
+TEST_CASE("Method 3 adaptive: on water the young path reads dynamics_steps observations",
+          "[detect][m3]") {
+  // The plume of the shore test above ("Method 3 finds the plume on land ..."): rising from
+  // land on row kBaseRow and seen against the lake behind it, its region's context is water.
+  auto land = flat_maps(kSize, 2.0);
+  auto shore = flat_maps(kSize, 2.0);
+  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
+  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  const auto first_alarm = [&](const SceneMaps& maps, double young_steps) {
+    auto d = make(Method::m3, Variant::adaptive, maps, {}, {{"young_steps", young_steps}});
+    return run(*d, 40, 0.65).first_alarm_frame;
+  };
+  const int on_land = first_alarm(land, 3), on_shore = first_alarm(shore, 3);
+  CAPTURE(on_land, on_shore);
+  REQUIRE(on_land >= 10);
+  // On land the young path passes on 3 observations; on water it waits for a 4th, as glitter
+  // next to a shore grows for two steps as often as a plume does.
+  CHECK(on_shore == on_land + 1);
+  // Reading as many observations on land (young_steps 4), the two are alarmed together.
+  CHECK(first_alarm(shore, 4) == first_alarm(land, 4));
 }
 
 TEST_CASE("Method 3: young_grown_min sets how many of the young span's steps must add pixels",
@@ -327,8 +355,13 @@ TEST_CASE("Method 3: young_grown_min sets how many of the young span's steps mus
     const int grown_s = std::max(k - 10, 0);
     return 8 + grown_s - (grown_s % 3 == 2 ? 2 : 0);
   };
+  // Over 4 observations (3 steps) and 3 s, as until the twenty-sixth pass: of any 2 steps, one
+  // may pull back, and at the default of 3 observations the test would not show the rule.
   const auto first_alarm = [&](double young_grown_min) {
-    return first_alarm_on_plume({{"young_grown_min", young_grown_min}, {"confirm_frames", 2}},
+    return first_alarm_on_plume({{"young_grown_min", young_grown_min},
+                                 {"young_steps", 4},
+                                 {"young_span_s", 3},
+                                 {"confirm_frames", 2}},
                                 stalling);
   };
   const FirstAlarm every_step = first_alarm(3), two_of_three = first_alarm(2);
@@ -337,7 +370,8 @@ TEST_CASE("Method 3: young_grown_min sets how many of the young span's steps mus
   REQUIRE(two_of_three.alarm >= 10);
   // At the default every step must add pixels: the young path never passes, and the alarm
   // waits for the 8-s span. At 2 the young path passes, and the alarm comes as on the plume of
-  // the test above that grows in every step, 4 frames after the region is first seen.
+  // the test above that grows in every step read over 4 observations, 4 frames after the region
+  // is first seen.
   CHECK(every_step.alarm >= every_step.seen + 8);
   CHECK(two_of_three.alarm - two_of_three.seen == 4);
 }
@@ -785,7 +819,12 @@ TEST_CASE("Method 3's thin-change test finds a far plume's column that brightens
   for (const int ramp_frames : {15, 35, 65}) {
     CAPTURE(ramp_frames);
     CHECK(alarms(9, ramp_frames, false) >= 30);  // of 80 frames
-    CHECK(alarms(0, ramp_frames, false) == 0);
+    // Over 15 s the column comes up fast enough for Collins' test in its first seconds, where
+    // the young path (3 observations) raises the alarm before the threshold outruns it.
+    if (ramp_frames > 15)
+      CHECK(alarms(0, ramp_frames, false) == 0);
+    else
+      CHECK(alarms(0, ramp_frames, false) > 0);
   }
   // A broad band brightening as slowly (over 50 or 80 s: a cloud shadow leaving, haze thinning)
   // cancels in the thin-change test; limiting the rise of the first test's threshold instead
