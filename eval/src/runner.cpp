@@ -67,8 +67,9 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         csv << "frame,file,t_s,gt_smoke,alarm,overlap,tp,fp,tn,fn\n";
         if (options.region_trace) {
           regions_csv.open(*out_dir / "regions.csv");
-          regions_csv << "frame,t_s,track,x,y,width,height,pixels,on_smoke_px,alarm,stages,"
-                         "area_min_m2,distance_median_m,ground_distance_m,foot_fri,mean_fri,score\n";
+          regions_csv
+              << "frame,t_s,track,x,y,width,height,pixels,on_smoke_px,alarm,stages,"
+                 "area_min_m2,distance_median_m,ground_distance_m,foot_fri,mean_fri,score\n";
         }
       }
       for (std::size_t k = 0; k < d.frames.size(); ++k) {
