@@ -1028,21 +1028,20 @@ std::unique_ptr<Detector> far_ground_m3(double near_m, double far_m, const Adapt
   return make_detector(c, flat_maps(kSize, 2.0, 0.6, near_m, far_m));
 }
 
-// Frames on which an alarm region contains the source, before and from switch_frame on, over
-// `frames` frames of frame_at(k) with noise.
-struct AlarmSplit {
-  int before = 0, after = 0;
-};
+// Frames from switch_frame on, of `frames` frames of frame_at(k) with noise, on which an alarm
+// region contains the source, after requiring that such a frame came before switch_frame.
 template <class FrameAt>
-AlarmSplit alarm_frames_split(Detector& d, int frames, int switch_frame, FrameAt frame_at) {
-  AlarmSplit split;
+int alarm_frames_after_raised(Detector& d, int frames, int switch_frame, FrameAt frame_at) {
+  int before = 0, after = 0;
   for (int k = 0; k < frames; ++k) {
     bool alarm = false;
     for (const auto& r : d.process(vigil::test::with_noise(frame_at(k), k), k).regions)
       alarm = alarm || (r.alarm && r.bbox.contains(kSource));
-    (k < switch_frame ? split.before : split.after) += alarm;
+    (k < switch_frame ? before : after) += alarm;
   }
-  return split;
+  CAPTURE(before, after);
+  REQUIRE(before > 0);
+  return after;
 }
 
 }  // namespace
@@ -1080,16 +1079,14 @@ TEST_CASE("Method 3 adaptive: on far ground an alarm goes once its region stops 
     AdaptationParams a;
     a.far_context_release = release;
     auto d = far_ground_m3(near_m, far_m, a);
-    const AlarmSplit alarmed = alarm_frames_split(*d, 40, 30, [&](int k) {
+    CAPTURE(near_m, release);
+    return alarm_frames_after_raised(*d, 40, 30, [&](int k) {
       const int radius = 8 + (std::min(k, 30) - 10) / 2;
       const cv::Point centre(kSource.x, kBaseRow - radius);
       return k < 10   ? bg
              : k < 30 ? vigil::test::with_plume(bg, centre, radius, 0.65)
                       : vigil::test::with_plume(bg, centre, radius, 0.65, 40);
     });
-    CAPTURE(near_m, release, alarmed.before, alarmed.after);
-    REQUIRE(alarmed.before > 0);
-    return alarmed.after;
   };
   const int far_released = alarm_frames_after(10000, 12000, 1);
   const int far_held = alarm_frames_after(10000, 12000, 0);
@@ -1115,7 +1112,8 @@ TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect
     AdaptationParams a;
     a.far_min_height_px = keep_height_px;
     auto d = far_ground_m3(near_m, far_m, a, {{"min_height_px", 4}});
-    const AlarmSplit alarmed = alarm_frames_split(*d, 60, 30, [&](int k) {
+    CAPTURE(near_m, keep_height_px);
+    return alarm_frames_after_raised(*d, 60, 30, [&](int k) {
       const int radius = 8 + (std::min(k, 30) - 10) / 2;
       cv::Mat frame = bg.clone();
       if (k >= 10 && k < 30) {
@@ -1127,9 +1125,6 @@ TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect
       }
       return frame;
     });
-    CAPTURE(near_m, keep_height_px, alarmed.before, alarmed.after);
-    REQUIRE(alarmed.before > 0);
-    return alarmed.after;
   };
   const int far_kept = alarm_frames_after(10000, 12000, 3);
   const int far_base = alarm_frames_after(10000, 12000, 0);
