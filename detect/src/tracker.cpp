@@ -63,11 +63,13 @@ std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const Pair& x, const Pair& y) { return x.iou > y.iou; });
   std::vector<Track*> out(boxes.size(), nullptr);
+  std::vector<double> out_iou(boxes.size(), 1.0);
   std::vector<bool> taken(tracks_.size(), false);
   for (const Pair& p : pairs)
     if (!out[p.box] && !taken[p.track]) {
       taken[p.track] = true;
       out[p.box] = tracks_[p.track].get();
+      out_iou[p.box] = p.iou;
     }
   for (std::size_t k = 0; k < tracks_.size(); ++k)
     if (!taken[k]) {
@@ -83,7 +85,17 @@ std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
       tracks_.back()->id = next_id_++;
       out[i] = tracks_.back().get();
     }
-    out[i]->bbox = boxes[i];
+    // A box that continues its track by an IoU below the merge floor is mostly the track's region
+    // swallowed by a much larger one (a frame-wide exposure step or cloud light over a plume):
+    // it carries the track, alarm and all, but the next frame's regions are matched against the
+    // track's own box, as after a miss, so that the plume seen alone again takes its track back
+    // (and a large region left as a small fragment keeps its box for as long).
+    if (out_iou[i] < merge_iou_ && out[i]->merged_frames < max_misses_) {
+      ++out[i]->merged_frames;
+    } else {
+      out[i]->bbox = boxes[i];
+      out[i]->merged_frames = 0;
+    }
     out[i]->misses = 0;
   }
   return out;

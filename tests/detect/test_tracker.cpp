@@ -34,6 +34,47 @@ TEST_CASE("a band of change over a small plume does not take the plume's track",
   CHECK_FALSE(next[0]->alarmed);
 }
 
+TEST_CASE("a band of change that swallows a plume's region does not end the plume's track",
+          "[detect]") {
+  const cv::Rect plume_box(300, 340, 30, 10), band_box(0, 320, 1200, 150);
+  // The plume; next frame its pixels are part of one frame-wide region (an exposure step), whose
+  // grown box overlaps the plume's by 38 x 18 px of a 1208 x 158-px union, an IoU of 0.004; the
+  // frame after, the plume is seen alone again beside what is left of the band.
+  const std::vector<cv::Rect> after = {cv::Rect(0, 330, 1200, 140), cv::Rect(301, 339, 31, 11)};
+  Tracker tracker;
+  Track* plume = tracker.associate({plume_box})[0];
+  plume->alarmed = true;
+  const int plume_id = plume->id;
+  const Track* band = tracker.associate({band_box})[0];
+  CHECK(band->id == plume_id);  // the merged region carries the track, and its alarm
+  const std::vector<Track*> next = tracker.associate(after);
+  CHECK(next[1]->id == plume_id);
+  CHECK(next[1]->alarmed);
+  CHECK(next[0]->id != plume_id);
+  // Without the merge floor the band's box would be the track's, and its remainder would take it.
+  Tracker unfloored(4, 2, 0.0);
+  const int unfloored_id = unfloored.associate({plume_box})[0]->id;
+  unfloored.associate({band_box});
+  CHECK(unfloored.associate(after)[0]->id == unfloored_id);
+}
+
+TEST_CASE("a track keeps its box through at most max_misses merged frames in a row", "[detect]") {
+  const cv::Rect plume_box(300, 340, 30, 10), band_box(0, 320, 1200, 150);
+  const std::vector<cv::Rect> after = {cv::Rect(0, 330, 1200, 140), cv::Rect(301, 339, 31, 11)};
+  Tracker two_frames;  // max_misses 2
+  const int id = two_frames.associate({plume_box})[0]->id;
+  for (int k = 0; k < 2; ++k)
+    two_frames.associate({band_box});
+  CHECK(two_frames.associate(after)[1]->id == id);
+  // A third merged frame in a row: the region is no longer a plume swallowed for a moment, and
+  // the track follows it.
+  Tracker three_frames;
+  const int id3 = three_frames.associate({plume_box})[0]->id;
+  for (int k = 0; k < 3; ++k)
+    three_frames.associate({band_box});
+  CHECK(three_frames.associate(after)[0]->id == id3);
+}
+
 TEST_CASE("a track knows for how long its region has kept its box and pixel count", "[detect]") {
   Track track;
   CHECK(track.still_run().observations == 0);

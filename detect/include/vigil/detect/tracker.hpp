@@ -32,10 +32,13 @@ struct Observation {
 
 struct Track {
   int id = 0;
+  // The box the next frame's regions are matched against: the newest region's, but for up to
+  // max_misses frames in a row in which the track's region was merged into a much larger one.
   cv::Rect bbox;
-  int misses = 0;  // consecutive frames without a candidate
-  int passes = 0;  // consecutive frames in which the region passed every test
-  int fails = 0;   // consecutive frames in which it did not
+  int merged_frames = 0;  // consecutive frames in which the region was such a merge
+  int misses = 0;         // consecutive frames without a candidate
+  int passes = 0;         // consecutive frames in which the region passed every test
+  int fails = 0;          // consecutive frames in which it did not
   bool alarmed = false;
   // Frames in which the raised alarm has stood, this one excluded: 1 on the frame after it was
   // raised, 0 while there is none.
@@ -61,17 +64,27 @@ struct Track {
   bool returned(std::size_t window) const;
 };
 
+// The IoU (of the boxes grown by the margin) below which a box that continues a track is taken for
+// the track's region merged into a larger one, and the track keeps its box (Track::bbox). Our
+// choice: the frame-wide bands that swallow seed 1's smoke14 overlap its box by 0.004-0.034, while
+// 99.5 % of the plume regions of seeds 1-4 overlap their last frame's by 0.42 or more (Method 3
+// adaptive). 0.02-0.2 tie in the sweep (Method 3 standard, seeds 1-4: MCC 0.713 against 0.711
+// without, docs/EVALUATION.md); 0.05 is a box twenty times the track's.
+inline constexpr double kMergeIou = 0.05;
+
 class Tracker {
  public:
-  explicit Tracker(int margin_px = 4, int max_misses = 2)
-      : margin_px_(margin_px), max_misses_(max_misses) {}
+  explicit Tracker(int margin_px = 4, int max_misses = 2, double merge_iou = kMergeIou)
+      : margin_px_(margin_px), max_misses_(max_misses), merge_iou_(merge_iou) {}
   // One track per box, one box per track: the pairs of boxes grown by the margin, greatest
   // intersection over union first; the others start new tracks. Tracks without a box for more than
-  // max_misses frames are forgotten. The pointers stay valid until the next call.
+  // max_misses frames are forgotten. A box that continues its track by an IoU below merge_iou
+  // leaves the track's box as it was (Track::bbox). The pointers stay valid until the next call.
   std::vector<Track*> associate(const std::vector<cv::Rect>& boxes);
 
  private:
   int margin_px_, max_misses_;
+  double merge_iou_;
   int next_id_ = 1;
   std::vector<std::unique_ptr<Track>> tracks_;
 };
