@@ -395,6 +395,20 @@ TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow doe
   }
 }
 
+TEST_CASE("Method 3: a young plume over green land keeps its tint and passes the colour model",
+          "[detect][m3]") {
+  // The test terrain is green (|G - B| 60 grey, +-20), and the plume blends it 40 % of the way to
+  // grey: its pixels keep |G - B| 24-48, as a young plume of the suite over green land does
+  // (25-38), with HSI saturation about 0.13, well below the model's 0.25.
+  PlumeScene scene{vigil::test::textured_background(kSize)};
+  scene.opacity = 0.4;
+  const auto alarms = [&](double spread) {
+    return standard_alarms(Method::m3, "channel_spread_max", spread, scene).on_source;
+  };
+  CHECK(alarms(25) == 0);  // A.3's spread: the tint fails the colour clue, and with it the alarm
+  CHECK(alarms(30) > 0);   // the default
+}
+
 TEST_CASE("Method 3: a patch that grows, then holds still to the pixel, loses its alarm at once",
           "[detect][m3]") {
   // still_patch_frame: smoke never holds still to the pixel. The patch passes the dynamics on
