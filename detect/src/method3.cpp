@@ -67,7 +67,7 @@ struct Method3Params {
   // grey. Swept on the standard variant pooled over seeds 1-4 (docs/EVALUATION.md, the
   // twenty-seventh pass): 30-45 tie, 40 and 45 with the most cd; we take 30, the tie nearest the
   // published value, because the dark green of near land is within 40 of grey too (on the held-out
-  // seed 7 a hill's edge then raises 104 false-alarm frames) and within 30 it is not.
+  // seed 7 a hill's edge then raises 104 false-alarm frames, at 30 none).
   double saturation_max = 0.25, channel_spread_max = 30, intensity_min = 80, intensity_max = 230;
   // Texture: e_n / e_b below this (A.1 energy decrease: 0.9). 1.8 by the sweep pooled over seeds
   // 1-4 (docs/EVALUATION.md) and our choice among its ties: 2.5, 4 and no bound score within

@@ -34,13 +34,16 @@ TEST_CASE("a band of change over a small plume does not take the plume's track",
   CHECK_FALSE(next[0]->alarmed);
 }
 
+namespace {
+// A plume; then its pixels are part of one frame-wide region (an exposure step), whose grown box
+// overlaps the plume's by 38 x 18 px of a 1208 x 158-px union, an IoU of 0.004; then the plume is
+// seen alone again beside what is left of the band.
+const cv::Rect plume_box(300, 340, 30, 10), band_box(0, 320, 1200, 150);
+const std::vector<cv::Rect> after = {cv::Rect(0, 330, 1200, 140), cv::Rect(301, 339, 31, 11)};
+}  // namespace
+
 TEST_CASE("a band of change that swallows a plume's region does not end the plume's track",
           "[detect]") {
-  const cv::Rect plume_box(300, 340, 30, 10), band_box(0, 320, 1200, 150);
-  // The plume; next frame its pixels are part of one frame-wide region (an exposure step), whose
-  // grown box overlaps the plume's by 38 x 18 px of a 1208 x 158-px union, an IoU of 0.004; the
-  // frame after, the plume is seen alone again beside what is left of the band.
-  const std::vector<cv::Rect> after = {cv::Rect(0, 330, 1200, 140), cv::Rect(301, 339, 31, 11)};
   Tracker tracker;
   Track* plume = tracker.associate({plume_box})[0];
   plume->alarmed = true;
@@ -59,8 +62,6 @@ TEST_CASE("a band of change that swallows a plume's region does not end the plum
 }
 
 TEST_CASE("a track keeps its box through at most max_misses merged frames in a row", "[detect]") {
-  const cv::Rect plume_box(300, 340, 30, 10), band_box(0, 320, 1200, 150);
-  const std::vector<cv::Rect> after = {cv::Rect(0, 330, 1200, 140), cv::Rect(301, 339, 31, 11)};
   Tracker two_frames;  // max_misses 2
   const int id = two_frames.associate({plume_box})[0]->id;
   for (int k = 0; k < 2; ++k)
