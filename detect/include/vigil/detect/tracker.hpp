@@ -68,8 +68,9 @@ struct Track {
 // the track's region merged into a larger one, and the track keeps its box (Track::bbox). Our
 // choice: the frame-wide bands that swallow seed 1's smoke14 overlap its box by 0.004-0.034, while
 // 99.5 % of the plume regions of seeds 1-4 overlap their last frame's by 0.42 or more (Method 3
-// adaptive). 0.02-0.2 tie in the sweep (Method 3 standard, seeds 1-4: MCC 0.713 against 0.711
-// without, docs/EVALUATION.md); 0.05 is a box twenty times the track's.
+// adaptive). 0.02-0.2 tie in the sweep (Method 3 standard, seeds 1-4, before the same pass's
+// colour spread: MCC 0.713 against 0.711 without, docs/EVALUATION.md); 0.05 is a box twenty
+// times the track's.
 inline constexpr double kMergeIou = 0.05;
 
 class Tracker {
