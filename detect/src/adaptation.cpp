@@ -38,14 +38,16 @@ constexpr int kFootGapPx = 2;
 // below it. Our choice: a plume stands in front of the terrain its upper pixels show (a shore
 // fire's smoke drifts over the lake behind it, a ridge fire's over the next valley), so what
 // the ground that burns is like is read where the smoke rises. Fills the region's foot_fri (the
-// highest risk there) and foot_coverage_m2 (the smallest coverage).
+// highest risk there), foot_coverage_m2 (the smallest coverage) and foot_on_land.
 void measure_foot(const SceneMaps& maps, Region& region) {
   double highest_fri = 0, smallest_coverage_m2 = INFINITY;
   any_column_foot(region.mask, [&](int x, int y) {
     const int u = region.bbox.x + x;
     const int foot_v = region.bbox.y + y;
     for (int v = foot_v; v <= std::min(foot_v + kFootGapPx, maps.pixel_class.rows - 1); ++v) {
-      if (!has_ground(maps.pixel_class(v, u))) continue;
+      const std::uint8_t c = maps.pixel_class(v, u);
+      if (!has_ground(c)) continue;
+      region.foot_on_land |= c == pixel_class::terrain;
       if (!maps.fri.empty()) highest_fri = std::max(highest_fri, double(maps.fri(v, u)));
       smallest_coverage_m2 = std::min(smallest_coverage_m2, double(maps.coverage_m2(v, u)));
     }

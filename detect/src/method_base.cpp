@@ -151,7 +151,18 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       const bool ok = measured && passes_fri(r, params);
       r.stages_passed |= ok ? stage::fri : 0;
       rules &= ok;
-      on_water_without_risk = !ok && measured && r.water_pixel_count == r.pixel_count;
+      // A raised alarm whose region stands where it last stood on land keeps that foot's risk
+      // (Track::kept_foot; our choice): the plume's base fades into the background, and its
+      // region's foot lifts off the ground it rises from. Seeds 1-4, when added: Method 3
+      // adaptive cd 0.795 -> 0.802 (seed 2's smoke04 37 -> 89 frames), no added false alarm.
+      const bool kept_foot = !ok && measured && track.alarmed &&
+                             track.stands_on_kept_foot(r.bbox) &&
+                             track.kept_foot->fri >= params.fri_min;
+      if (kept_foot) {
+        r.foot_fri = track.kept_foot->fri;
+        r.stages_passed |= stage::fri;
+      }
+      on_water_without_risk = !ok && !kept_foot && measured && r.water_pixel_count == r.pixel_count;
     }
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
     // is raised; once raised, the method's per-frame clues keep it, but for the two releases
@@ -185,6 +196,10 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       track.alarmed = true;
     }
     track.alarm_frames = track.alarmed ? track.alarm_frames + 1 : 0;
+    if (!track.alarmed)
+      track.kept_foot.reset();
+    else
+      track.keep_foot(r.bbox, measured && r.foot_on_land, r.foot_fri);
     // A raised alarm stays while the track is seen and has not failed kReleaseFrames times in a
     // row, in both variants alike: clues flicker frame to frame on a plume that is still there.
     r.alarm = track.alarmed && track.alarm_frames >= report_from_frame(track);

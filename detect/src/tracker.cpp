@@ -43,6 +43,19 @@ bool Track::returned(std::size_t window) const {
   return false;
 }
 
+bool Track::stands_on_kept_foot(const cv::Rect& box) const {
+  if (!kept_foot || kept_foot->frames < kKeptFootFrames) return false;
+  const bool shares_a_column =
+      box.x <= kept_foot->right_x && box.x + box.width - 1 >= kept_foot->left_x;
+  return shares_a_column && box.y + box.height - 1 >= kept_foot->bottom_y - kKeptFootRisePx;
+}
+
+void Track::keep_foot(const cv::Rect& box, bool foot_on_land, double foot_fri) {
+  if (!foot_on_land) return;
+  const int frames = kept_foot ? kept_foot->frames + 1 : 1;
+  kept_foot = Foot{box.y + box.height - 1, box.x, box.x + box.width - 1, foot_fri, frames};
+}
+
 std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
   const auto grow = [&](const cv::Rect& r) { return grown_by(r, margin_px_); };
   // Every overlapping (box, track) pair by the intersection over union of the grown boxes, the

@@ -579,50 +579,62 @@ TEST_CASE("adaptive variants: a plume rising from a crest is not a burst of the 
   }
 }
 
-TEST_CASE("Method 3 adaptive: an alarm whose region leaves the shore for the lake goes at once",
-          "[detect][adaptive]") {
-  // A lake (no fire risk) down to row 152, land below. The plume's part above row 152 rises
-  // from the shore and raises its alarm (its foot on row 152 has the land within the FRI rule's
-  // 2 px); two frames later only its part above row 140 is drawn, so once the method's running
-  // mean of the frames has let the lower part go, its region ends 10 px above the shore, as
-  // glitter's remnant does. The FRI rule releases the alarm in that frame; the method's own
-  // clues alone hold it for 10 failing frames. (Method 1 has no running mean, and its
-  // background's slow ghost of the lower part keeps its region on the shore here.)
+namespace {
+
+// A lake (no fire risk) down to row 152, land below. The plume's part above row 152 rises from the
+// shore and raises its alarm (its foot on row 152 has the land within the FRI rule's 2 px);
+// cut_delay frames after the alarm only its part down to last_row is drawn, so once Method 3's
+// running mean of the frames has let the lower part go, its region ends above the shore, as
+// glitter's remnant does. Returns the alarm frames from 8 frames after the cut on (the running
+// mean's 0.7^8 = 6 % of the lower part).
+int alarm_frames_after_leaving_the_shore(AdaptationSwitches on, int last_row, int cut_delay) {
   auto lake = flat_maps(kSize, 2.0);
   lake.pixel_class.rowRange(0, 153).setTo(3);
   lake.fri.rowRange(0, 153).setTo(0.0f);
   const cv::Mat bg = vigil::test::textured_background(kSize);
-  const auto clipped = [&](const cv::Mat& plume, int last_row) {
-    cv::Mat frame = plume.clone();
-    const cv::Rect below(0, last_row + 1, kSize.width, kSize.height - last_row - 1);
-    bg(below).copyTo(frame(below));
-    return frame;
-  };
-  const auto alarm_frames_after_leaving = [&](AdaptationSwitches on) {
-    auto d = make(Method::m3, Variant::adaptive, lake, on);
-    int first_alarm = -1, after = 0;
-    for (int k = 0; k < 40; ++k) {
-      const int radius = 8 + (k - 10) / 2;
-      cv::Mat frame = bg;
-      if (k >= 10) {
-        const cv::Mat plume =
-            vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
-        frame = clipped(plume, first_alarm >= 0 && k >= first_alarm + 2 ? 140 : 152);
-      }
-      bool alarm = false;
-      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-        alarm |= r.alarm;
-      if (alarm && first_alarm < 0) first_alarm = k;
-      // From 8 frames after the cut on (the running mean's 0.7^8 = 6 % of the lower part).
-      after += alarm && first_alarm >= 0 && k >= first_alarm + 10;
+  auto d = make(Method::m3, Variant::adaptive, lake, on);
+  int first_alarm = -1, after = 0;
+  for (int k = 0; k < 40; ++k) {
+    const int radius = 8 + (k - 10) / 2;
+    cv::Mat frame = bg;
+    if (k >= 10) {
+      frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
+      const bool cut = first_alarm >= 0 && k >= first_alarm + cut_delay;
+      const int drawn_to = cut ? last_row : 152;
+      const cv::Rect below(0, drawn_to + 1, kSize.width, kSize.height - drawn_to - 1);
+      bg(below).copyTo(frame(below));
     }
-    REQUIRE(first_alarm >= 0);
-    return after;
-  };
-  CHECK(alarm_frames_after_leaving({}) == 0);
+    bool alarm = false;
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+      alarm |= r.alarm;
+    if (alarm && first_alarm < 0) first_alarm = k;
+    after += alarm && first_alarm >= 0 && k >= first_alarm + cut_delay + 8;
+  }
+  REQUIRE(first_alarm >= 0);
+  return after;
+}
+
+}  // namespace
+
+TEST_CASE("Method 3 adaptive: an alarm whose region leaves the shore for the lake goes at once",
+          "[detect][adaptive]") {
+  // Two frames after the alarm the region ends 10 px above the shore. The FRI rule releases the
+  // alarm in that frame; the method's own clues alone hold it for 10 failing frames. (Method 1
+  // has no running mean, and its background's slow ghost of the lower part keeps its region on
+  // the shore here.)
+  CHECK(alarm_frames_after_leaving_the_shore({}, 140, 2) == 0);
   AdaptationSwitches no_fri;
   no_fri.fri = false;
-  CHECK(alarm_frames_after_leaving(no_fri) > 0);  // what the release is for
+  CHECK(alarm_frames_after_leaving_the_shore(no_fri, 140, 2) > 0);  // what the release is for
+}
+
+TEST_CASE("Method 3 adaptive: a plume that stood on the shore keeps its alarm when its foot lifts",
+          "[detect][adaptive]") {
+  // The region's foot lifts 3 px (to row 149: no land within the FRI rule's 2 px or the water
+  // context's 3 px); without the track's kept foot (kKeptFootFrames, kKeptFootRisePx) the alarm
+  // goes, as it does when the foot lifts 12 px.
+  CHECK(alarm_frames_after_leaving_the_shore({}, 149, 5) >= 10);
+  CHECK(alarm_frames_after_leaving_the_shore({}, 140, 5) == 0);
 }
 
 TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",

@@ -118,3 +118,30 @@ TEST_CASE("a track knows when its region comes back to an outline it had just le
     still.record({double(t), 10, 9.3, 434, tall});
   CHECK_FALSE(still.returned(4));
 }
+
+TEST_CASE("a raised alarm's track keeps the foot its region stood on land", "[detect]") {
+  using vigil::detect::kKeptFootFrames;
+  using vigil::detect::kKeptFootRisePx;
+  Track track;
+  const cv::Rect on_shore(100, 90, 10, 20);  // lowest row 109
+  const auto lifted = [&](int rise_px, int shift_x) {
+    return cv::Rect(on_shore.x + shift_x, on_shore.y - rise_px, on_shore.width, on_shore.height);
+  };
+  for (int k = 1; k < kKeptFootFrames; ++k)
+    track.keep_foot(on_shore, true, 0.4);
+  CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));  // a glint stands on a shore a frame
+  track.keep_foot(lifted(3, 0), false, 0.0);             // frames off the land do not count
+  CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));
+  track.keep_foot(on_shore, true, 0.4);
+  REQUIRE(track.kept_foot->frames == kKeptFootFrames);
+  CHECK(track.kept_foot->fri == 0.4);
+  CHECK(track.stands_on_kept_foot(lifted(kKeptFootRisePx, 0)));
+  CHECK(track.stands_on_kept_foot(lifted(-5, 0)));  // lower still: nearer the ground
+  CHECK_FALSE(track.stands_on_kept_foot(lifted(kKeptFootRisePx + 1, 0)));
+  CHECK(track.stands_on_kept_foot(lifted(2, 9)));         // shares column 109
+  CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 10)));  // beside it
+  // The foot follows the newest frame on land.
+  track.keep_foot(lifted(0, 30), true, 0.5);
+  CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));
+  CHECK(track.stands_on_kept_foot(lifted(2, 30)));
+}

@@ -58,6 +58,7 @@ struct Region {
   // ground): the nearest the smoke may stand. A plume rising from a crest shows none of it, its
   // foot one pixel above on the land behind; the growth rule reads it (growth_coverage).
   double foot_coverage_m2 = INFINITY;
+  bool foot_on_land = false;  // whether those foot pixels include terrain (not only water)
   double score = 0;
   std::uint32_t stages_passed = 0;  // bit per stage of the method
   bool alarm = false;

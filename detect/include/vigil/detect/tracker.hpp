@@ -46,6 +46,22 @@ struct Track {
   std::deque<Observation> history;  // oldest first, at most kHistory
   // The lowest of its regions' own ground points so far (placement.hpp).
   std::optional<cv::Point> lowest_ground_px;
+  // Where the region of the raised alarm last stood on land (its foot touched terrain, not
+  // water): the box's lowest row and columns, and the foot's FRI then. Empty while no alarm is
+  // raised. A plume's base fades into the background as it lasts, so its segmented foot lifts
+  // off the ground it rises from, onto the lake or valley seen behind it.
+  struct Foot {
+    int bottom_y = 0, left_x = 0, right_x = 0;
+    double fri = 0;
+    int frames = 0;  // the raised alarm's frames with its foot on land so far
+  };
+  std::optional<Foot> kept_foot;
+  // Whether a box stands on the kept foot: the alarm's region stood on land in kKeptFootFrames
+  // frames or more, and the box shares a column with the last of them and its lowest row is at
+  // most kKeptFootRisePx above it (a region whose foot lifted off the land, but no farther).
+  bool stands_on_kept_foot(const cv::Rect& box) const;
+  // Notes the frame's region of a raised alarm (Track::kept_foot), with its foot on land or not.
+  void keep_foot(const cv::Rect& box, bool foot_on_land, double foot_fri);
 
   static constexpr std::size_t kHistory = 32;
   // The newest observation at least window_s older than t_s; nullptr when there is none.
@@ -72,6 +88,15 @@ struct Track {
 // colour spread: MCC 0.713 against 0.711 without, docs/EVALUATION.md); 0.05 is a box twenty
 // times the track's.
 inline constexpr double kMergeIou = 0.05;
+
+// How far, px, the foot of a raised alarm's region may lift above where it last stood on land and
+// the region still count as standing there (Track::kept_foot). Our choice: seed 2's smoke04, a
+// ridge fire at 7.3 km seen against the lake behind the crest, lifts 2 px off it 7 frames after its
+// alarm and stays there for 51 frames (docs/EVALUATION.md).
+inline constexpr int kKeptFootRisePx = 4;
+// Our choice: a glint that raised an alarm on a shore lifts off it the next frame; smoke04's
+// region stood on the crest for the 7 frames after its alarm.
+inline constexpr int kKeptFootFrames = 3;
 
 class Tracker {
  public:
