@@ -129,7 +129,7 @@ TEST_CASE("a raised alarm's track keeps the foot its region stood on land", "[de
   };
   for (int k = 1; k < kKeptFootFrames; ++k)
     track.keep_foot(on_shore, true, 0.4);
-  CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));  // a glint stands on a shore a frame
+  CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));  // a glint's frame or two on a shore
   track.keep_foot(lifted(3, 0), false, 0.0);             // frames off the land do not count
   CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));
   track.keep_foot(on_shore, true, 0.4);

@@ -92,10 +92,13 @@ inline constexpr double kMergeIou = 0.05;
 // How far, px, the foot of a raised alarm's region may lift above where it last stood on land and
 // the region still count as standing there (Track::kept_foot). Our choice: seed 2's smoke04, a
 // ridge fire at 7.3 km seen against the lake behind the crest, lifts 2 px off it 7 frames after its
-// alarm and stays there for 51 frames (docs/EVALUATION.md).
+// alarm and stays there for 51 frames (docs/EVALUATION.md). 2, 4 and 8 px give the same figures
+// on seeds 1-4 (Method 3 adaptive).
 inline constexpr int kKeptFootRisePx = 4;
-// Our choice: a glint that raised an alarm on a shore lifts off it the next frame; smoke04's
-// region stood on the crest for the 7 frames after its alarm.
+// The raised alarm's frames on land before its foot is kept. Our choice: a glint that raised an
+// alarm on a shore lifts off it the next frame, while smoke04's region stood on the crest for the
+// 7 frames after its alarm. Seeds 1-4, Method 3 adaptive: at 1 frame 12 false-alarm frames
+// instead of 4 (glints on seed 1's clear22 and seed 2's clear19); 3 and 6 the same figures.
 inline constexpr int kKeptFootFrames = 3;
 
 class Tracker {
