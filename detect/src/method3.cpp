@@ -441,7 +441,7 @@ class Method3 final : public MethodBase {
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
          (where == kWater && touches_land_below(c, int(p_.water_foot_gap_px))) ||
-         (where != kLand && track.alarmed && track.stands_on_kept_foot(c.bbox)));
+         (where != kLand && track.stands_on_kept_foot(c.bbox)));
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;

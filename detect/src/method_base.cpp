@@ -155,8 +155,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       // (Track::kept_foot; our choice): the plume's base fades into the background, and its
       // region's foot lifts off the ground it rises from. Seeds 1-4, when added: Method 3
       // adaptive cd 0.795 -> 0.802 (seed 2's smoke04 37 -> 89 frames), no added false alarm.
-      const bool kept_foot = !ok && measured && track.alarmed &&
-                             track.stands_on_kept_foot(r.bbox) &&
+      const bool kept_foot = !ok && measured && track.stands_on_kept_foot(r.bbox) &&
                              track.kept_foot->fri >= params.fri_min;
       if (kept_foot) {
         r.foot_fri = track.kept_foot->fri;
@@ -199,7 +198,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     if (!track.alarmed)
       track.kept_foot.reset();
     else
-      track.keep_foot(r.bbox, measured && r.foot_on_land, r.foot_fri);
+      track.keep_foot(r.bbox, r.foot_on_land, r.foot_fri);
     // A raised alarm stays while the track is seen and has not failed kReleaseFrames times in a
     // row, in both variants alike: clues flicker frame to frame on a plume that is still there.
     r.alarm = track.alarmed && track.alarm_frames >= report_from_frame(track);

@@ -48,8 +48,9 @@ struct Track {
   std::optional<cv::Point> lowest_ground_px;
   // Where the region of the raised alarm last stood on land (its foot touched terrain, not
   // water): the box's lowest row and columns, and the foot's FRI then. Empty while no alarm is
-  // raised. A plume's base fades into the background as it lasts, so its segmented foot lifts
-  // off the ground it rises from, onto the lake or valley seen behind it.
+  // raised (MethodBase::process resets it), so standing on it implies a raised alarm. A plume's
+  // base fades into the background as it lasts, so its segmented foot lifts off the ground it rises
+  // from, onto the lake or valley seen behind it.
   struct Foot {
     int bottom_y = 0, left_x = 0, right_x = 0;
     double fri = 0;
