@@ -150,17 +150,27 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     if (on.fri) {
       const bool ok = measured && passes_fri(r, params);
       r.stages_passed |= ok ? stage::fri : 0;
-      rules &= ok;
+      if (ok && r.foot_on_land) {
+        ++track.land_frames;
+        track.land_fri = r.foot_fri;
+      }
       // A raised alarm whose region stands where it last stood on land keeps that foot's risk
       // (Track::kept_foot; our choice): the plume's base fades into the background, and its
       // region's foot lifts off the ground it rises from. Seeds 1-4, when added: Method 3
       // adaptive cd 0.795 -> 0.802 (seed 2's smoke04 37 -> 89 frames), no added false alarm.
-      const bool kept_foot = !ok && measured && track.stands_on_kept_foot(r.bbox) &&
-                             track.kept_foot->fri >= params.fri_min;
+      const bool on_kept = !ok && measured && track.stands_on_kept_foot(r.bbox) &&
+                           track.kept_foot->fri >= params.fri_min;
+      // And a track that has stood on burnable land for kSettledLandFrames keeps its risk,
+      // alarmed or not (our choice): the wind carries a shore fire's visible smoke over the lake
+      // behind it. Seeds 1-4, when added: Method 1 adaptive 36 -> 37 sequences (seed 1's
+      // smoke10), no other figure moved.
+      const bool settled = !ok && !on_kept && measured && track.settled_on_land();
+      const bool kept_foot = on_kept || settled;
       if (kept_foot) {
-        r.foot_fri = track.kept_foot->fri;
+        r.foot_fri = on_kept ? track.kept_foot->fri : track.land_fri;
         r.stages_passed |= stage::fri;
       }
+      rules &= ok || kept_foot;
       on_water_without_risk = !ok && !kept_foot && measured && r.water_pixel_count == r.pixel_count;
     }
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it

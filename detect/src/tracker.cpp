@@ -43,6 +43,10 @@ bool Track::returned(std::size_t window) const {
   return false;
 }
 
+bool Track::settled_on_land() const {
+  return land_frames >= kSettledLandFrames;
+}
+
 bool Track::stands_on_kept_foot(const cv::Rect& box) const {
   if (!kept_foot || kept_foot->frames < kKeptFootFrames) return false;
   const bool shares_a_column =

@@ -581,37 +581,73 @@ TEST_CASE("adaptive variants: a plume rising from a crest is not a burst of the 
 
 namespace {
 
-// A lake (no fire risk) down to row 152, land below. The plume's part above row 152 rises from the
-// shore and raises its alarm (its foot on row 152 has the land within the FRI rule's 2 px);
-// cut_delay frames after the alarm only its part down to last_row is drawn, so once Method 3's
-// running mean of the frames has let the lower part go, its region ends above the shore, as
-// glitter's remnant does. Returns the alarm frames from 8 frames after the cut on (the running
-// mean's 0.7^8 = 6 % of the lower part).
-int alarm_frames_after_leaving_the_shore(AdaptationSwitches on, int last_row, int cut_delay) {
+// A lake (no fire risk) down to row 152, land below.
+SceneMaps lake_above_the_shore() {
   auto lake = flat_maps(kSize, 2.0);
   lake.pixel_class.rowRange(0, 153).setTo(3);
   lake.fri.rowRange(0, 153).setTo(0.0f);
+  return lake;
+}
+
+// Frame k of a plume that rises from the shore (its part above row 152; its foot on row 152 has
+// the land within the FRI rule's 2 px) from frame 10 on, drawn only down to last_row when `cut`.
+cv::Mat shore_plume_frame(const cv::Mat& bg, int k, bool cut, int last_row) {
+  cv::Mat frame = bg;
+  if (k >= 10) {
+    const int radius = 8 + (k - 10) / 2;
+    frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
+    const int drawn_to = cut ? last_row : 152;
+    const cv::Rect below(0, drawn_to + 1, kSize.width, kSize.height - drawn_to - 1);
+    bg(below).copyTo(frame(below));
+  }
+  return vigil::test::with_noise(frame, k);
+}
+
+// The shore plume raises its alarm; cut_delay frames after the alarm only its part down to
+// last_row is drawn, so once Method 3's running mean of the frames has let the lower part go,
+// its region ends above the shore, as glitter's remnant does. Returns the alarm frames from 8
+// frames after the cut on (the running mean's 0.7^8 = 6 % of the lower part).
+int alarm_frames_after_leaving_the_shore(AdaptationSwitches on, int last_row, int cut_delay) {
   const cv::Mat bg = vigil::test::textured_background(kSize);
-  auto d = make(Method::m3, Variant::adaptive, lake, on);
+  auto d = make(Method::m3, Variant::adaptive, lake_above_the_shore(), on);
   int first_alarm = -1, after = 0;
   for (int k = 0; k < 40; ++k) {
-    const int radius = 8 + (k - 10) / 2;
-    cv::Mat frame = bg;
-    if (k >= 10) {
-      frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.65);
-      const bool cut = first_alarm >= 0 && k >= first_alarm + cut_delay;
-      const int drawn_to = cut ? last_row : 152;
-      const cv::Rect below(0, drawn_to + 1, kSize.width, kSize.height - drawn_to - 1);
-      bg(below).copyTo(frame(below));
-    }
+    const bool cut = first_alarm >= 0 && k >= first_alarm + cut_delay;
     bool alarm = false;
-    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+    for (const auto& r : d->process(shore_plume_frame(bg, k, cut, last_row), k).regions)
       alarm |= r.alarm;
     if (alarm && first_alarm < 0) first_alarm = k;
     after += alarm && first_alarm >= 0 && k >= first_alarm + cut_delay + 8;
   }
   REQUIRE(first_alarm >= 0);
   return after;
+}
+
+// The same plume, cut above the shore (at row 140) from frame cut_at on whether or not an alarm
+// stands, seen by a Method 3 adaptive detector that raises an alarm only after `confirm_frames`
+// passing frames in a row: its first alarm region and that region's frame, if any, and the
+// frames until then in which a region of the plume was seen with its foot off the land.
+struct FirstAlarmRegion {
+  int frame = -1;
+  Region region;
+  int seen_off_land = 0;
+};
+FirstAlarmRegion first_alarm_of_a_plume_cut_at(int cut_at, double confirm_frames) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  auto d = make(Method::m3, Variant::adaptive, lake_above_the_shore(), {},
+                {{"confirm_frames", confirm_frames}});
+  FirstAlarmRegion first;
+  for (int k = 0; k < 70; ++k)
+    for (auto& r : d->process(shore_plume_frame(bg, k, k >= cut_at, 140), k).regions) {
+      if (!(r.bbox.x <= kSource.x && kSource.x < r.bbox.br().x)) continue;  // not the plume
+      if (r.alarm) {
+        first.frame = k;
+        first.region = std::move(r);
+        return first;
+      }
+      first.seen_off_land += !r.foot_on_land;
+    }
+  return first;
 }
 
 }  // namespace
@@ -635,6 +671,23 @@ TEST_CASE("Method 3 adaptive: a plume that stood on the shore keeps its alarm wh
   // goes, as it does when the foot lifts 12 px.
   CHECK(alarm_frames_after_leaving_the_shore({}, 149, 5) >= 10);
   CHECK(alarm_frames_after_leaving_the_shore({}, 140, 5) == 0);
+}
+
+TEST_CASE("a track that stood on the shore keeps its risk when the smoke drifts over the lake",
+          "[detect][adaptive]") {
+  // Confirmation held back to 30 frames: the plume passes every test from frame 13 on, so its
+  // alarm would come at frame 42. Cut at frame 34, its region leaves the shore at frame 40 after
+  // some 29 frames on land (kSettledLandFrames 20): the alarm comes, over the lake, with the
+  // shore's risk.
+  const FirstAlarmRegion settled = first_alarm_of_a_plume_cut_at(34, 30);
+  CHECK(settled.frame >= 40);
+  CHECK_FALSE(settled.region.foot_on_land);
+  CHECK(settled.region.foot_fri == Approx(0.6));
+  // Cut at frame 22, it leaves the shore after some 17 frames on land and is seen over the lake
+  // for the rest of the sequence without an alarm, as glitter is.
+  const FirstAlarmRegion short_stay = first_alarm_of_a_plume_cut_at(22, 30);
+  CHECK(short_stay.frame == -1);
+  CHECK(short_stay.seen_off_land >= 30);
 }
 
 TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",

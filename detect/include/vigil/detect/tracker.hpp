@@ -63,6 +63,13 @@ struct Track {
   bool stands_on_kept_foot(const cv::Rect& box) const;
   // Notes the frame's region of a raised alarm (Track::kept_foot), with its foot on land or not.
   void keep_foot(const cv::Rect& box, bool foot_on_land, double foot_fri);
+  // The frames, alarmed or not, in which the track's region stood on burnable land (its foot on
+  // terrain whose risk passes the FRI rule), and that foot's risk the last time. A plume rises
+  // from its source for many seconds before the wind carries its visible part over a lake; a
+  // glint on a shore touches the land for a frame or two.
+  int land_frames = 0;
+  double land_fri = 0;
+  bool settled_on_land() const;  // land_frames >= kSettledLandFrames
 
   static constexpr std::size_t kHistory = 32;
   // The newest observation at least window_s older than t_s; nullptr when there is none.
@@ -101,6 +108,18 @@ inline constexpr int kKeptFootRisePx = 4;
 // 7 frames after its alarm. Seeds 1-4, Method 3 adaptive: at 1 frame 12 false-alarm frames
 // instead of 4 (glints on seed 1's clear22 and seed 2's clear19); 3 and 6 the same figures.
 inline constexpr int kKeptFootFrames = 3;
+// The frames on burnable land after which a track keeps that land's risk wherever its region
+// goes, alarmed or not (Track::land_frames): the FRI rule reads it, and Method 3's water and sky
+// contexts count the region as standing on land. Our choice: seed 1's smoke10, a shore fire at
+// 7.4 km whose plume the wind carries over the lake behind the shore, stands on the shore for 48
+// frames before its visible part drifts off it, while of the glint tracks of seeds 1-4 that pass
+// every other test off a shore none stood on it for more than 9 (Method 1 and 3 adaptive). Seeds
+// 1-4, adaptive, the FRI rule's part: at 10 and 20 frames Method 1 finds smoke10 (36 -> 37
+// sequences) and no other figure of any method moves; at 3 and 5 Method 3 gains a false-alarm
+// frame. At 20 with the context's part too, Method 3's results are the same on every sequence of
+// seeds 1-8 (docs/EVALUATION.md, the twenty-ninth pass). 20, twice the longest glint. Frames, as
+// kKeptFootFrames: 20 s at the suite's 1 fps.
+inline constexpr int kSettledLandFrames = 20;
 
 class Tracker {
  public:
