@@ -433,16 +433,15 @@ class Method3 final : public MethodBase {
     const bool dynamic = dynamics(track, where == kWater);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water;
-    // and a raised alarm's region off the land passes where it stands on the track's kept foot,
-    // as does the region of a track settled on land (the same rules as the FRI rule's,
-    // method_base.cpp).
+    // and a region off the land passes where its track keeps the land it stood on
+    // (Track::kept_land_risk, as the FRI rule reads it, method_base.cpp).
     const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
     const bool lifts = where == kSky || lift_grey > p_.lift_min_grey;
     const bool context_ok =
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
          (where == kWater && touches_land_below(c, int(p_.water_foot_gap_px))) ||
-         (where != kLand && (track.stands_on_kept_foot(c.bbox) || track.settled_on_land())));
+         (where != kLand && track.kept_land_risk(c.bbox, 0.0)));
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;

@@ -150,28 +150,24 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     if (on.fri) {
       const bool ok = measured && passes_fri(r, params);
       r.stages_passed |= ok ? stage::fri : 0;
-      if (ok && r.foot_on_land) {
-        ++track.land_frames;
-        track.land_fri = r.foot_fri;
-      }
-      // A raised alarm whose region stands where it last stood on land keeps that foot's risk
-      // (Track::kept_foot; our choice): the plume's base fades into the background, and its
-      // region's foot lifts off the ground it rises from. Seeds 1-4, when added: Method 3
-      // adaptive cd 0.795 -> 0.802 (seed 2's smoke04 37 -> 89 frames), no added false alarm.
-      const bool on_kept = !ok && measured && track.stands_on_kept_foot(r.bbox) &&
-                           track.kept_foot->fri >= params.fri_min;
-      // And a track that has stood on burnable land for kSettledLandFrames keeps its risk,
-      // alarmed or not (our choice): the wind carries a shore fire's visible smoke over the lake
-      // behind it. Seeds 1-4, when added: Method 1 adaptive 36 -> 37 sequences (seed 1's
-      // smoke10), no other figure moved.
-      const bool settled = !ok && !on_kept && measured && track.settled_on_land();
-      const bool kept_foot = on_kept || settled;
-      if (kept_foot) {
-        r.foot_fri = on_kept ? track.kept_foot->fri : track.land_fri;
+      if (ok && r.foot_on_land) track.stood_on_land(r.foot_fri);
+      // A region off the land keeps the risk of the land its track stood on (our choice,
+      // Track::kept_land_risk). A raised alarm's region where it last stood on land
+      // (Track::kept_foot): the plume's base fades into the background, and its region's foot
+      // lifts off the ground it rises from. Seeds 1-4, when added: Method 3 adaptive cd 0.795 ->
+      // 0.802 (seed 2's smoke04 37 -> 89 frames), no added false alarm. And, alarmed or not, any
+      // region of a track that has stood on burnable land for kSettledLandFrames: the wind
+      // carries a shore fire's visible smoke over the lake behind it. Seeds 1-4, when added:
+      // Method 1 adaptive 36 -> 37 sequences (seed 1's smoke10), no other figure moved.
+      const std::optional<double> kept_risk =
+          ok || !measured ? std::nullopt : track.kept_land_risk(r.bbox, params.fri_min);
+      const bool keeps_land = kept_risk.has_value();
+      if (keeps_land) {
+        r.foot_fri = *kept_risk;
         r.stages_passed |= stage::fri;
       }
-      rules &= ok || kept_foot;
-      on_water_without_risk = !ok && !kept_foot && measured && r.water_pixel_count == r.pixel_count;
+      rules &= ok || keeps_land;
+      on_water_without_risk = !ok && !keeps_land && measured && r.water_pixel_count == r.pixel_count;
     }
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
     // is raised; once raised, the method's per-frame clues keep it, but for the two releases

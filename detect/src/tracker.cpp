@@ -43,8 +43,15 @@ bool Track::returned(std::size_t window) const {
   return false;
 }
 
-bool Track::settled_on_land() const {
-  return land_frames >= kSettledLandFrames;
+void Track::stood_on_land(double foot_fri) {
+  ++land_frames;
+  land_fri = foot_fri;
+}
+
+std::optional<double> Track::kept_land_risk(const cv::Rect& box, double min_fri) const {
+  if (stands_on_kept_foot(box) && kept_foot->fri >= min_fri) return kept_foot->fri;
+  if (land_frames >= kSettledLandFrames) return land_fri;
+  return std::nullopt;
 }
 
 bool Track::stands_on_kept_foot(const cv::Rect& box) const {

@@ -69,7 +69,13 @@ struct Track {
   // glint on a shore touches the land for a frame or two.
   int land_frames = 0;
   double land_fri = 0;
-  bool settled_on_land() const;  // land_frames >= kSettledLandFrames
+  // Notes a frame in which the track's region stood on burnable land, its foot's risk foot_fri.
+  void stood_on_land(double foot_fri);
+  // The risk of the land that a box of this track, off the land, still counts as standing on:
+  // the kept foot's when the box stands on it and that risk is at least min_fri; else, once the
+  // track has stood on burnable land in kSettledLandFrames frames, that land's last risk; else
+  // none.
+  std::optional<double> kept_land_risk(const cv::Rect& box, double min_fri) const;
 
   static constexpr std::size_t kHistory = 32;
   // The newest observation at least window_s older than t_s; nullptr when there is none.
