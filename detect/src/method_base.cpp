@@ -167,7 +167,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
         r.stages_passed |= stage::fri;
       }
       rules &= ok || keeps_land;
-      on_water_without_risk = !ok && !keeps_land && measured && r.water_pixel_count == r.pixel_count;
+      on_water_without_risk =
+          !ok && !keeps_land && measured && r.water_pixel_count == r.pixel_count;
     }
     // The §5 rules, like a method's tests over time (Verdict::keep), verify an alarm before it
     // is raised; once raised, the method's per-frame clues keep it, but for the two releases
