@@ -434,7 +434,8 @@ class Method3 final : public MethodBase {
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water;
     // and a region off the land passes where its track keeps the land it stood on
-    // (Track::kept_land_risk, as the FRI rule reads it, method_base.cpp).
+    // (Track::kept_land_risk, as the FRI rule reads it, method_base.cpp; at any risk, min_fri 0:
+    // the context asks where the smoke stands, the FRI rule what burns there).
     const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
     const bool lifts = where == kSky || lift_grey > p_.lift_min_grey;
     const bool context_ok =
