@@ -21,6 +21,11 @@ enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 // The ring the surround test reads (Method3Params::surround_lift_ratio_max), in pixels out from
 // a region's box: past the blur of its edge, and within a plume's width at 10 km (our choice).
 constexpr int kSurroundInnerPx = 2, kSurroundOuterPx = 8;
+// How far, grey, the ring must have darkened below the background for a region to lift the land
+// by its change against the ring's (Method3::lifts_land). Our choice: beyond the land's
+// frame-to-frame noise (1.3-2.7 grey on the suite), so that a ring whose mean only wanders does
+// not count (seed 1's clear21: a 12 x 5-px patch at 10 km, its ring at -1 grey).
+constexpr double kDimmedRingGrey = 3.0;
 // The margin around a region over which the shift test fits its change, px.
 constexpr int kShiftMarginPx = 2;
 
@@ -391,12 +396,30 @@ class Method3 final : public MethodBase {
            p_.shift_share_max;
   }
 
+  // The mean change I - B of the ring around box (kSurroundInnerPx to kSurroundOuterPx out).
+  double change_around_grey(const cv::Rect& box) const {
+    return mean_change_around(slow_luma_, background_.background(), box, kSurroundInnerPx,
+                              kSurroundOuterPx);
+  }
+
+  // Whether the region lightens the land it stands in front of (lift_min): by its own change, or
+  // by more than the land around it has darkened, when that is by kDimmedRingGrey or more. Our
+  // choice: a cloud shadow passing over a plume darkens the land and the plume together, and the
+  // background, learning slowly, then lies above both; the plume stays lighter than the land
+  // around it (seed 6's real-smoke25, 3 km: its ring 6-10 grey below the background, the plume
+  // 1-8 grey above the ring). A region that darkens less than its ring changes with its
+  // surroundings, which the surround test keeps from raising an alarm: this keeps raised ones.
+  bool lifts_land(const cv::Rect& box, double lift_grey) const {
+    if (lift_grey > p_.lift_min_grey) return true;
+    const double around_grey = change_around_grey(box);
+    return around_grey <= -kDimmedRingGrey && lift_grey - around_grey > p_.lift_min_grey;
+  }
+
   // Whether the ring around box changed the way the region did (lift_grey), by at least
   // surround_lift_ratio_max of it.
   bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
     if (p_.surround_lift_ratio_max <= 0) return false;
-    const double around_grey = mean_change_around(slow_luma_, background_.background(), box,
-                                                  kSurroundInnerPx, kSurroundOuterPx);
+    const double around_grey = change_around_grey(box);
     return lift_grey * around_grey > 0 &&
            std::abs(around_grey) >= p_.surround_lift_ratio_max * std::abs(lift_grey);
   }
@@ -437,7 +460,7 @@ class Method3 final : public MethodBase {
     // (Track::kept_land_risk, as the FRI rule reads it, method_base.cpp; at any risk, min_fri 0:
     // the context asks where the smoke stands, the FRI rule what burns there).
     const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
-    const bool lifts = where == kSky || lift_grey > p_.lift_min_grey;
+    const bool lifts = where == kSky || lifts_land(c.bbox, lift_grey);
     const bool context_ok =
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <string>
@@ -487,6 +488,87 @@ TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect
   CHECK(first_alarm >= 10);
   CHECK(first_alarm < 30);
   CHECK(late_alarm_frames >= 20);  // of the 25 frames from 45 s on, 15 s after growth stopped
+}
+
+namespace {
+
+// Frames of a thin plume under a cloud shadow: a column 4 px wide and 35 % opaque rises from row
+// 160, 1 px a second from frame 10 to 40 (6 to 36 px tall), then stays, its opacity wavering as
+// smoke's does; from frame 45 the land and the plume dim by dim_per_frame a frame at the plume's
+// base, as a cloud shadow creeping over them does (seed 6's real-smoke25 dims 20 grey in 50 s),
+// less with distance from it (a Gaussian of 50 px: a cloud's penumbra is wide). The plume stays
+// lighter than the land around it.
+cv::Mat shadowed_column_frame(const cv::Mat& bg, int k, bool plume, double dim_per_frame) {
+  cv::Mat frame = bg.clone();
+  if (plume && k >= 10) {
+    const int height_px = 6 + std::min(k - 10, 30);
+    const double opacity = 0.35 + (k >= 40 ? 0.03 * ((k % 3) - 1) : 0.0);
+    cv::Mat column = frame(cv::Rect(kSource.x - 2, kBaseRow - height_px, 4, height_px));
+    cv::addWeighted(column, 1 - opacity, cv::Mat(column.size(), CV_8UC3, cv::Scalar::all(185)),
+                    opacity, 0, column);
+  }
+  const double depth = dim_per_frame * std::max(k - 45, 0);
+  for (int v = 0; v < frame.rows; ++v)
+    for (int u = 0; u < frame.cols; ++u) {
+      const double r2 = std::pow(u - kSource.x, 2) + std::pow(v - kBaseRow, 2);
+      const double light = 1.0 - depth * std::exp(-r2 / (2 * 50.0 * 50.0));
+      auto& p = frame.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c)
+        p[c] = cv::saturate_cast<uchar>(p[c] * light);
+    }
+  return vigil::test::with_noise(frame, k);
+}
+
+struct ShadowedPlume {
+  int first_alarm = -1;
+  int shaded_alarm_frames = 0;    // of the 30 from 60 s on, alarm regions on the plume
+  int shaded_context_frames = 0;  // of the same, frames whose plume region passed the context
+  int alarms_without_plume = 0;   // the shadow alone
+};
+
+ShadowedPlume shadowed_plume(Variant variant, double dim_per_frame) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const cv::Point in_plume(kSource.x, kBaseRow - 3);
+  const SceneMaps maps = variant == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
+  auto d = make(Method::m3, variant, maps);
+  auto quiet = make(Method::m3, variant, maps);
+  ShadowedPlume o;
+  for (int k = 0; k < 90; ++k) {
+    bool alarm = false, context = false;
+    for (const auto& r : d->process(shadowed_column_frame(bg, k, true, dim_per_frame), k).regions)
+      if (r.bbox.contains(in_plume)) {
+        alarm |= r.alarm;
+        context |= (r.stages_passed & stage::context) != 0;
+      }
+    if (alarm && o.first_alarm < 0) o.first_alarm = k;
+    o.shaded_alarm_frames += alarm && k >= 60;
+    o.shaded_context_frames += context && k >= 60;
+    for (const auto& r :
+         quiet->process(shadowed_column_frame(bg, k, false, dim_per_frame), k).regions)
+      o.alarms_without_plume += r.alarm;
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("Method 3: a plume under a passing cloud shadow keeps its alarm", "[detect][m3]") {
+  // From 60 s on the land around the plume lies 3 grey or more below the background, which
+  // lags the shadow, and so does the plume's mean: it lifts the land only against its ring.
+  // Without that reading (Method3::lifts_land) the standard variant keeps the alarm in 19 of
+  // the 30 frames; in the adaptive variant, whose background is slower on land 5 km away, the
+  // region passes the context in 18 at a slower shadow.
+  const ShadowedPlume standard = shadowed_plume(Variant::standard, 0.008);
+  CHECK(standard.first_alarm >= 10);
+  CHECK(standard.first_alarm < 45);
+  CHECK(standard.shaded_alarm_frames >= 28);
+  CHECK(standard.alarms_without_plume == 0);  // the shadow darkens the land: no alarm
+  const ShadowedPlume adaptive = shadowed_plume(Variant::adaptive, 0.006);
+  CHECK(adaptive.first_alarm >= 10);
+  CHECK(adaptive.first_alarm < 45);
+  CHECK(adaptive.shaded_context_frames >= 28);
+  CHECK(adaptive.shaded_alarm_frames >= 28);
+  CHECK(adaptive.alarms_without_plume == 0);
 }
 
 TEST_CASE("Method 2: persistence delays the alarm, many components are no alarm", "[detect][m2]") {
