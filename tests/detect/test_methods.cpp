@@ -553,8 +553,10 @@ ShadowedPlume shadowed_plume(Variant variant, double dim_per_frame) {
 }  // namespace
 
 TEST_CASE("Method 3: a plume under a passing cloud shadow keeps its alarm", "[detect][m3]") {
-  // From 60 s on the land around the plume lies 3 grey or more below the background, which
-  // lags the shadow, and so does the plume's mean: it lifts the land only against its ring.
+  // By 60 s the ring around the plume's region lies 3-7 grey below the background, which lags
+  // the shadow; the region, which takes in the land at the plume's base that the shadow darkens
+  // most, has a mean change of 0 or below, yet above its ring's: it lifts the land only against
+  // its ring. The shadow's core alone, darker than its ring, does not.
   // Without that reading (Method3::lifts_land) the standard variant keeps the alarm in 19 of
   // the 30 frames; in the adaptive variant, whose background is slower on land 5 km away, the
   // region passes the context in 18 at a slower shadow.
