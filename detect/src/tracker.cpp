@@ -48,6 +48,12 @@ void Track::stood_on_land(double foot_fri) {
   land_fri = foot_fri;
 }
 
+void Track::descend_from(const Track& parent) {
+  land_frames = parent.land_frames;
+  land_fri = parent.land_fri;
+  lowest_ground_px = parent.lowest_ground_px;
+}
+
 std::optional<double> Track::kept_land_risk(const cv::Rect& box, double min_fri) const {
   if (stands_on_kept_foot(box) && kept_foot->fri >= min_fri) return kept_foot->fri;
   if (land_frames >= kSettledLandFrames) return land_fri;
@@ -95,6 +101,11 @@ std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
       out[p.box] = tracks_[p.track].get();
       out_iou[p.box] = p.iou;
     }
+  // A box left without a track whose grown box overlaps a track's has split off that track's
+  // region (the track went to a box that overlaps it more): its parent, the one it overlaps most.
+  std::vector<const Track*> parent(boxes.size(), nullptr);
+  for (const Pair& p : pairs)
+    if (!out[p.box] && !parent[p.box]) parent[p.box] = tracks_[p.track].get();
   for (std::size_t k = 0; k < tracks_.size(); ++k)
     if (!taken[k]) {
       ++tracks_[k]->misses;
@@ -107,6 +118,8 @@ std::vector<Track*> Tracker::associate(const std::vector<cv::Rect>& boxes) {
     if (!out[i]) {
       tracks_.push_back(std::make_unique<Track>());
       tracks_.back()->id = next_id_++;
+      // The parent was taken this frame, so it is not among the forgotten tracks.
+      if (parent[i]) tracks_.back()->descend_from(*parent[i]);
       out[i] = tracks_.back().get();
     }
     // A box that continues its track by an IoU below the merge floor is mostly the track's region

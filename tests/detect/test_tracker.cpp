@@ -145,3 +145,34 @@ TEST_CASE("a raised alarm's track keeps the foot its region stood on land", "[de
   CHECK_FALSE(track.stands_on_kept_foot(lifted(2, 0)));
   CHECK(track.stands_on_kept_foot(lifted(2, 30)));
 }
+
+TEST_CASE("a region split off a track's region takes the ground its parent stood on", "[detect]") {
+  Tracker tracker;
+  // A plume's region on the shore: 25 frames on burnable land, its source at (200, 412).
+  Track* plume = tracker.associate({cv::Rect(160, 386, 60, 28)})[0];
+  for (int k = 0; k < 25; ++k)
+    plume->stood_on_land(0.56);
+  plume->lowest_ground_px = cv::Point(200, 412);
+  plume->alarmed = true;
+  const int plume_id = plume->id;
+  // The wind tears it in two: its base stays on the shore, its drifted part lies over the lake,
+  // and a glint far off on the lake appears at the same time.
+  const std::vector<Track*> next = tracker.associate(
+      {cv::Rect(183, 398, 30, 15), cv::Rect(153, 386, 26, 14), cv::Rect(600, 420, 4, 3)});
+  REQUIRE(next[0]->id == plume_id);  // the base overlaps the plume's box most
+  const Track& drifted = *next[1];
+  CHECK(drifted.id != plume_id);
+  CHECK(drifted.land_frames == 25);
+  CHECK(drifted.land_fri == 0.56);
+  REQUIRE(drifted.lowest_ground_px);
+  CHECK(*drifted.lowest_ground_px == cv::Point(200, 412));
+  CHECK(drifted.kept_land_risk(cv::Rect(153, 386, 26, 14), 0.1) == 0.56);
+  // Alarm and history are its own.
+  CHECK_FALSE(drifted.alarmed);
+  CHECK(drifted.history.empty());
+  // The glint overlaps no track: it starts with no ground of its own.
+  const Track& glint = *next[2];
+  CHECK(glint.land_frames == 0);
+  CHECK_FALSE(glint.lowest_ground_px);
+  CHECK_FALSE(glint.kept_land_risk(cv::Rect(600, 420, 4, 3), 0.0));
+}

@@ -76,6 +76,13 @@ struct Track {
   // track has stood on burnable land in kSettledLandFrames frames, that land's last risk; else
   // none.
   std::optional<double> kept_land_risk(const cv::Rect& box, double min_fri) const;
+  // A track started by a region split off this parent's region takes the parent's ground: its
+  // frames on land, that land's risk and its lowest ground point (our choice). A plume that the
+  // wind tears in two over a lake is one plume: the drifted part rises from the source the
+  // parent's base stood on, and its area grows at the coverage there, not at the lake's seen
+  // behind it kilometres away (seed 1's smoke00, 1.0 km, in front of a lake at 6.7 km;
+  // docs/EVALUATION.md, the thirty-first pass). Alarm state and history are its own.
+  void descend_from(const Track& parent);
 
   static constexpr std::size_t kHistory = 32;
   // The newest observation at least window_s older than t_s; nullptr when there is none.
@@ -132,7 +139,8 @@ class Tracker {
   explicit Tracker(int margin_px = 4, int max_misses = 2, double merge_iou = kMergeIou)
       : margin_px_(margin_px), max_misses_(max_misses), merge_iou_(merge_iou) {}
   // One track per box, one box per track: the pairs of boxes grown by the margin, greatest
-  // intersection over union first; the others start new tracks. Tracks without a box for more than
+  // intersection over union first; the others start new tracks, each descending from the track
+  // it overlaps most if it overlaps one (Track::descend_from). Tracks without a box for more than
   // max_misses frames are forgotten. A box that continues its track by an IoU below merge_iou
   // leaves the track's box as it was (Track::bbox). The pointers stay valid until the next call.
   std::vector<Track*> associate(const std::vector<cv::Rect>& boxes);
