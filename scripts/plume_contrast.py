@@ -19,6 +19,13 @@ import numpy as np
 RING_PX = 20  # how far around the mask's box the surroundings are read
 
 
+def grey(path):
+    image = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+    if image is None:
+        sys.exit(path + ": not a readable image")
+    return image.astype(np.float32)
+
+
 def main():
     if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
@@ -29,15 +36,14 @@ def main():
     if not smoky:
         sys.exit(root + ": no smoke frame")
     first = smoky[0]
-    before = cv2.imread(root + frames[max(first - 1, 0)]["image"], cv2.IMREAD_GRAYSCALE)
-    before = before.astype(np.float32)
+    before = grey(root + frames[max(first - 1, 0)]["image"])
     print("frame mask_px change_grey surround_change_grey surround_spread_grey")
     for i in range(first, len(frames), step):
-        mask = cv2.imread(root + frames[i]["mask"], cv2.IMREAD_GRAYSCALE)
+        mask = grey(root + frames[i]["mask"])
         ys, xs = np.nonzero(mask)
         if len(xs) == 0:
             continue
-        change = cv2.imread(root + frames[i]["image"], cv2.IMREAD_GRAYSCALE) - before
+        change = grey(root + frames[i]["image"]) - before
         box = change[max(ys.min() - RING_PX, 0):ys.max() + RING_PX,
                      max(xs.min() - RING_PX, 0):xs.max() + RING_PX]
         print("%d %d %.2f %.2f %.2f" % (i, len(xs), change[mask > 0].mean(), box.mean(), box.std()))
