@@ -99,6 +99,24 @@ cv::Mat1b map_edges(const SceneMaps& maps, const cv::Mat1f& log_distance, double
   return edges;
 }
 
+// ParameterMaps::crest_near_side: per column, a ground pixel whose ground reach_px rows above or
+// fewer lies more than distance_ratio times as far.
+ColumnRuns crest_near_side(const SceneMaps& maps, cv::Size frame_size, int reach_px,
+                           double distance_ratio) {
+  cv::Mat1b near_side(frame_size, std::uint8_t(0));
+  for (int u = 0; u < frame_size.width; ++u)
+    for (int v = 1; v < frame_size.height; ++v) {
+      if (!has_ground(maps.pixel_class(v, u))) continue;
+      const double limit_m = distance_ratio * maps.distance_m(v, u);
+      for (int k = 1; k <= reach_px && v - k >= 0; ++k)
+        if (has_ground(maps.pixel_class(v - k, u)) && maps.distance_m(v - k, u) > limit_m) {
+          near_side(v, u) = 255;
+          break;
+        }
+    }
+  return column_runs(near_side);
+}
+
 }  // namespace
 
 void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
@@ -134,7 +152,7 @@ void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
 
 ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
                                    const AdaptationSwitches& switches,
-                                   const AdaptationParams& params, bool blur_allowed) {
+                                   const AdaptationParams& params, bool blur_allowed, int cell_px) {
   ParameterMaps out;
   // Only the maps an adaptation uses are allocated (a 1080p float map is 8 MB).
   const bool blur = switches.blur && blur_allowed;
@@ -204,6 +222,10 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
   out.blur_active = blur && cv::countNonZero(out.blur_radius_px) > 0;
   if (switches.motion_threshold) out.far_ground = column_runs(far_ground);
   if (!time_scale.empty()) out.background_time_scale = value_runs(time_scale, 1.0f);
+  if (switches.min_area)
+    out.crest_near_side =
+        crest_near_side(maps, frame_size, int(std::round(params.edge_radius_px)) + cell_px - 1,
+                        params.edge_distance_ratio);
   return out;
 }
 
@@ -266,9 +288,9 @@ std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const Sce
   return candidates;
 }
 
-bool measure_region(const SceneMaps& maps, Region& region) {
+bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& crest_near_side) {
   if (maps.empty()) return false;
-  double min_cov = INFINITY, sum_cov = 0, sum_fri = 0;
+  double min_cov = INFINITY, min_cov_behind = INFINITY, sum_cov = 0, sum_fri = 0;
   int fri_n = 0, lowest_v = -1, lowest_u = -1, water_n = 0;
   std::vector<float> distances;
   for (int y = 0; y < region.mask.rows; ++y)
@@ -281,6 +303,8 @@ bool measure_region(const SceneMaps& maps, Region& region) {
       // The smallest coverage in the same pass (min_ground_coverage_m2 walks a mask alone).
       const double a = maps.coverage_m2(v, u);
       min_cov = std::min(min_cov, a);
+      if (!crest_near_side.empty() && !in_runs(crest_near_side, {u, v}))
+        min_cov_behind = std::min(min_cov_behind, a);
       sum_cov += a;
       distances.push_back(maps.distance_m(v, u));
       if (!maps.fri.empty()) {
@@ -294,8 +318,15 @@ bool measure_region(const SceneMaps& maps, Region& region) {
     }
   if (distances.empty()) return false;
   // §5: the conservative area is the smallest pixel's coverage times the pixel count (the sky
-  // part of a plume has no coverage of its own; it is counted at the ground's smallest).
-  region.area_min_m2 = min_cov * region.pixel_count;
+  // part of a plume has no coverage of its own; it is counted at the ground's smallest). Our
+  // choice: the near ground just below a crest does not count when the region has ground off
+  // it. A plume seen just above a nearer crest rises behind it, and the blur of its lower edge,
+  // or a cell of Method 2's bins, lays a pixel or two of the crest into its region: read at the
+  // crest's coverage, a 7-km plume behind a ridge 0.8 km away measured 1/70 of its area and
+  // failed the 30 m^2 in every frame (seed 10's smoke01, docs/EVALUATION.md). A near plume
+  // rising from the crest covers near ground farther below it, which still counts.
+  region.area_min_m2 =
+      (std::isfinite(min_cov_behind) ? min_cov_behind : min_cov) * region.pixel_count;
   region.area_sum_m2 = sum_cov;
   region.ground_pixel_count = int(distances.size());
   region.water_pixel_count = water_n;

@@ -97,7 +97,9 @@ struct BinState {
 class Method2 final : public MethodBase {
  public:
   Method2(const DetectorConfig& config, const SceneMaps& maps, const Method2Params& p)
-      : MethodBase(config, maps, false), p_(p), bin_(std::max(1, int(p.bin_px))) {}
+      : MethodBase(config, maps, false, std::max(1, int(p.bin_px))),
+        p_(p),
+        bin_(std::max(1, int(p.bin_px))) {}
 
  private:
   std::vector<Candidate> find_candidates(const FrameInput& in) override {
@@ -165,7 +167,6 @@ class Method2 final : public MethodBase {
 
   int confirm_frames() const override { return 1; }   // persistence is the confirmation
   bool needs_luma() const override { return false; }  // the blue channel only
-  double outline_cell_px() const override { return bin_; }
 
   Method2Params p_;
   int bin_;

@@ -13,10 +13,12 @@ namespace {
 constexpr int kReleaseFrames = 10;
 }  // namespace
 
-MethodBase::MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed)
+MethodBase::MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed,
+                       int cell_px)
     : name_(std::string(to_string(config.method)) + "-" + to_string(config.variant)),
       adaptive_(config.variant == Variant::adaptive),
       blur_allowed_(blur_allowed),
+      cell_px_(std::max(cell_px, 1)),
       config_(config),
       maps_(maps),
       stabiliser_(config.stabiliser) {
@@ -39,7 +41,7 @@ void MethodBase::start(cv::Size frame_size) {
   frame_size_ = frame_size;
   // §5: the per-pixel parameters are computed once per preset, never per frame.
   parameter_maps_ = build_parameter_maps(maps_, frame_size, config_.adaptations,
-                                         config_.adaptation_params, blur_allowed_);
+                                         config_.adaptation_params, blur_allowed_, cell_px_);
 }
 
 std::vector<Candidate> MethodBase::candidates_from(const cv::Mat1b& foreground, int min_pixels,
@@ -108,7 +110,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.bbox = c.bbox;
     r.pixel_count = c.pixel_count;
     r.mask = std::move(c.mask);
-    const bool measured = measure_region(maps_, r);
+    const bool measured = measure_region(maps_, r, parameter_maps_.crest_near_side);
     if (r.ground_px && (!track.lowest_ground_px || r.ground_px->y > track.lowest_ground_px->y))
       track.lowest_ground_px = r.ground_px;
     // Pooled over seeds 1-4, when the foot and the source were added: Method 3 adaptive cd
@@ -183,7 +185,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     const bool held_still =
         on.growth && track.alarmed && measured &&
         track.still_run().span_s >=
-            longest_still_s(r.distance_median_m, maps_.focal_length_px, outline_cell_px(), params);
+            longest_still_s(r.distance_median_m, maps_.focal_length_px, cell_px_, params);
     // The FRI rule on a raised alarm whose region lies wholly on risk-free water (our choice):
     // smoke seen against a lake is either rising from the shore, and then its region reaches the
     // land, or drifted there from a fire whose own region carries the alarm; what stays is

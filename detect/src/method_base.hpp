@@ -61,7 +61,10 @@ class MethodBase : public Detector {
 
  protected:
   // blur_allowed: false for Method 2 (§5: the blur is not applied to it, as in the paper).
-  MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed);
+  // cell_px: the side of the cells the method's regions are made of (Method 2's bins), px: how
+  // far a region's outline moves in one step, and how far past a crest its cells reach.
+  MethodBase(const DetectorConfig& config, const SceneMaps& maps, bool blur_allowed,
+             int cell_px = 1);
   virtual std::vector<Candidate> find_candidates(const FrameInput& in) = 0;
   virtual Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) = 0;
   // How many consecutive passing frames make an alarm.
@@ -71,8 +74,6 @@ class MethodBase : public Detector {
   // Which planes the method reads (FrameInput leaves the others empty).
   virtual bool needs_luma() const { return true; }
   virtual bool needs_chroma() const { return false; }
-  // The size of the method's cells, px: how far a region's outline moves in one step.
-  virtual double outline_cell_px() const { return 1; }
 
   // The connected components of a method's foreground (candidates_of) of at least min_pixels
   // pixels; in the adaptive variant with the min-area rule also smaller ones, down to
@@ -91,6 +92,7 @@ class MethodBase : public Detector {
 
   std::string name_;
   bool adaptive_, blur_allowed_;
+  int cell_px_;
   DetectorConfig config_;
   SceneMaps maps_;
   ParameterMaps parameter_maps_;

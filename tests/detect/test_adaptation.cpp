@@ -756,6 +756,50 @@ TEST_CASE("a plume rising from a crest is measured at the crest's coverage", "[d
   CHECK(std::isinf(growth_coverage(maps, in_sky, std::nullopt)));
 }
 
+TEST_CASE("a plume seen just above a nearer crest is measured at the ground behind it",
+          "[detect]") {
+  // Land 7 km away (22 m^2 per pixel) above row 30; from row 30 down a ridge 0.8 km away
+  // (0.3 m^2 per pixel), whose crest hides the land behind it.
+  const cv::Size size(64, 64);
+  auto maps = flat_maps(size, 22.0);
+  maps.distance_m.setTo(7000.0f);
+  maps.distance_m(cv::Rect(0, 30, 64, 34)).setTo(800.0f);
+  maps.coverage_m2(cv::Rect(0, 30, 64, 34)).setTo(0.3f);
+  const AdaptationParams params;  // the crest's reach: edge_radius_px, 2 px below it
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, params, true);
+  REQUIRE(p.crest_near_side.size() == 64);
+  CHECK(in_runs(p.crest_near_side, {12, 30}));
+  CHECK(in_runs(p.crest_near_side, {12, 31}));
+  CHECK_FALSE(in_runs(p.crest_near_side, {12, 32}));  // 3 rows below: the ridge's own slope
+  CHECK_FALSE(in_runs(p.crest_near_side, {12, 29}));  // the land behind
+  // A region of rows 26..31 (two of them the crest's) is smoke behind the crest: 24 px at 22 m^2.
+  Region behind = rect_region(4, 6, 26);
+  REQUIRE(measure_region(maps, behind, p.crest_near_side));
+  CHECK(behind.area_min_m2 == Approx(24 * 22.0));
+  // Without the crest map, the paper's conservative area: the crest's coverage, under 30 m^2.
+  Region plain = rect_region(4, 6, 26);
+  REQUIRE(measure_region(maps, plain));
+  CHECK(plain.area_min_m2 == Approx(24 * 0.3));
+  // A plume rising from the ridge itself covers its slope farther below the crest: rows 26..33.
+  Region in_front = rect_region(4, 8, 26);
+  REQUIRE(measure_region(maps, in_front, p.crest_near_side));
+  CHECK(in_front.area_min_m2 == Approx(32 * 0.3));
+  // A region on the crest's pixels alone has no ground off them: its own smallest coverage.
+  Region on_crest = rect_region(4, 2, 30);
+  REQUIRE(measure_region(maps, on_crest, p.crest_near_side));
+  CHECK(on_crest.area_min_m2 == Approx(8 * 0.3));
+  // Method 2's 4-px bins reach 3 px farther past the crest: rows 30..34 are its near side.
+  const ParameterMaps binned = build_parameter_maps(maps, size, {}, params, false, 4);
+  CHECK(in_runs(binned.crest_near_side, {12, 34}));
+  CHECK_FALSE(in_runs(binned.crest_near_side, {12, 35}));
+  REQUIRE(measure_region(maps, in_front, binned.crest_near_side));
+  CHECK(in_front.area_min_m2 == Approx(32 * 22.0));
+  // Without the min-area adaptation there is no crest map.
+  AdaptationSwitches no_min_area;
+  no_min_area.min_area = false;
+  CHECK(build_parameter_maps(maps, size, no_min_area, params, true).crest_near_side.empty());
+}
+
 TEST_CASE("the FRI rule reads the risk where the smoke rises", "[detect]") {
   // A shore fire: land with risk 0.6 in rows 30 and below, the lake (risk 0) behind, above.
   const cv::Size size(64, 64);

@@ -40,15 +40,24 @@ struct ParameterMaps {
   // AdaptationParams::slow_background_max, in steps of kTimeScaleStep; 1 in the sky. Empty
   // when the motion adaptation is off or the cap is 1.
   ValueRuns background_time_scale;
+  // The near ground just below a crest: ground pixels with ground more than
+  // AdaptationParams::edge_distance_ratio times as far within crest_reach_px above them in their
+  // column, where crest_reach_px is AdaptationParams::edge_radius_px plus the method's cell
+  // (Method 2's bin) less one. A region whose near pixels all lie there is smoke seen above the
+  // crest, behind it: its conservative area is read at the ground behind (measure_region). Empty
+  // when the min-area adaptation is off.
+  ColumnRuns crest_near_side;
 };
 
 // The step of ParameterMaps::background_time_scale: 0.05 of the base's time constant, 1 frame
 // at Method 3's 20, finer than any choice the grid of docs/EVALUATION.md tells apart.
 inline constexpr double kTimeScaleStep = 0.05;
 
+// cell_px: the side of the cells a method's regions are made of (1 px; Method 2's bins).
 ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
                                    const AdaptationSwitches& switches,
-                                   const AdaptationParams& params, bool blur_allowed);
+                                   const AdaptationParams& params, bool blur_allowed,
+                                   int cell_px = 1);
 
 // out(x) = mean of in over [x - r(x), x + r(x)] on the same row (clamped at the borders): one
 // pass of a row prefix sum, so the cost does not depend on the lengths.
@@ -57,7 +66,9 @@ void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv
 // Fills the map-derived fields of a region (areas, distances, ground point, mean and foot FRI,
 // foot coverage) from the pixels of its mask; fields stay 0 / empty without maps. Returns false
 // when the region has no pixel with a ground point (all sky): its area and risk are unknown.
-bool measure_region(const SceneMaps& maps, Region& region);
+// With crest_near_side (ParameterMaps), the conservative area is read at the smallest coverage
+// among the region's ground pixels off it, when it has any.
+bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& crest_near_side = {});
 
 // The smallest coverage among the ground pixels of a mask at bbox, m^2; infinite when none of
 // its pixels sees ground (all sky).
