@@ -97,11 +97,12 @@ struct BinState {
 class Method2 final : public MethodBase {
  public:
   Method2(const DetectorConfig& config, const SceneMaps& maps, const Method2Params& p)
-      : MethodBase(config, maps, false, std::max(1, int(p.bin_px))),
-        p_(p),
-        bin_(std::max(1, int(p.bin_px))) {}
+      : MethodBase(config, maps, false, bin_of(p)), p_(p), bin_(bin_of(p)) {}
 
  private:
+  // The bin's side, px: the method's cell (MethodBase's cell_px).
+  static int bin_of(const Method2Params& p) { return std::max(1, int(p.bin_px)); }
+
   std::vector<Candidate> find_candidates(const FrameInput& in) override {
     const cv::Size bins(in.bgr.cols / bin_, in.bgr.rows / bin_);
     cv::extractChannel(in.bgr, blue_, 0);
