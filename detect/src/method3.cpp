@@ -179,6 +179,16 @@ struct Method3Params {
   // 13 on the held-out seeds 5-8, not one smoke frame lost; the standard variant's, whose
   // context does not tell water from land, are unchanged (docs/EVALUATION.md).
   double scatter_fill_ratio_min = 0.35;
+  // ... and on water (the maps' context: the adaptive variant) it fills at least this share of
+  // its box when the alarm is raised. Where a cloud's shadow leaves a lake, a band of it lights
+  // up in glitter: a thin strip along the shore with sparkles scattered up the water above it,
+  // one region that grows and rises in place and stands on the shore, sparse from its first
+  // frame, so that the ratio above does not fall (seed 18's clear16: 50-320 px filling 0.08-0.18
+  // of boxes up to 83 x 50 px, 62 false-alarm frames). Our choice (0 = off): below the sparsest
+  // shore plume at its raise over seeds 1-24, 0.17 (seed 14's smoke06, a plume the wind lays
+  // over the lake; the others 0.23 or more); 0.2 takes 20 more false-alarm frames on seeds 17-20
+  // and 7 of that plume's frames (docs/EVALUATION.md, thirty-fourth pass).
+  double water_fill_min = 0.15;
   // A plume is a new layer, not the background moved: an alarm is not raised on a region
   // whose change over it and kShiftMarginPx around it a small shift of the background explains
   // to this share or more (shift_explained_share: the least-squares fit of I - B to the
@@ -229,6 +239,7 @@ struct Method3Params {
     t.add("lift_min", &lift_min_grey);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
+    t.add("water_fill_min", &water_fill_min);
     t.add("shift_share_max", &shift_share_max);
     t.add("confirm_frames", &confirm_frames);
     return t;
@@ -483,7 +494,8 @@ class Method3 final : public MethodBase {
                                      ? std::min(far.far_min_height_px, p_.min_height_px)
                                      : p_.min_height_px;
     v.keep = colour && texture && context_ok && c.bbox.height >= min_height_px;
-    v.pass = *v.keep && dynamic && !scattered(track) &&
+    const bool sparse_on_water = where == kWater && track.history.back().fill() < p_.water_fill_min;
+    v.pass = *v.keep && dynamic && !scattered(track) && !sparse_on_water &&
              !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c);
     v.withdraw = (track.alarm_frames == 1 && stuck(track)) ||
                  (far.far_context_release > 0 && !context_ok && on_far);

@@ -1144,6 +1144,51 @@ TEST_CASE("Method 3: a band that a shifted ridge line leaves is no alarm", "[det
   CHECK(alarms(0.7) == 0);
 }
 
+namespace {
+
+// A lake (the maps' water, above row kBaseRow) whose band along the shore lights up in glitter,
+// as where a cloud's shadow leaves the water (seed 18's clear16): from frame 10 a lit strip of
+// 81 px along the shore, and at each of its ends a column of 1-px sparkles 5 px apart that
+// climbs by two a second. One region that grows and rises in place from the shore, its pixels
+// filling a quarter of its box a second after the strip lights up and a sixteenth at frame 17,
+// when the dynamics would raise its alarm.
+cv::Mat sparse_band_frame(int k) {
+  cv::Mat frame(kSize, CV_8UC3, cv::Scalar(120, 105, 95));
+  frame(cv::Rect(0, kBaseRow, kSize.width, kSize.height - kBaseRow)).setTo(cv::Scalar(70, 110, 50));
+  if (k >= 10) {
+    const cv::Vec3b sparkle(200, 200, 200);
+    frame(cv::Rect(120, kBaseRow - 1, 81, 1)).setTo(cv::Scalar(200, 200, 200));
+    for (int m = 1; m <= std::min(2 * (k - 9), 24); ++m)
+      for (int u : {120, 200})
+        frame.at<cv::Vec3b>(kBaseRow - 1 - 5 * m, u) = sparkle;
+  }
+  return vigil::test::with_noise(frame, k);
+}
+
+}  // namespace
+
+TEST_CASE("Method 3 adaptive: a sparse band of sparkles on a lake raises no alarm",
+          "[detect][m3]") {
+  auto shore = flat_maps(kSize, 2.0);
+  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
+  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  const auto alarms = [&](double water_fill_min) {
+    auto d = make(Method::m3, Variant::adaptive, shore, {}, {{"water_fill_min", water_fill_min}});
+    int n = 0;
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(sparse_band_frame(k), k).regions)
+        n += r.alarm;
+    return n;
+  };
+  // The band stands on the shore, grows and rises in place and passes every other clue ...
+  CHECK(alarms(0) > 10);  // the rule off
+  // ... but its pixels fill less of its box than a plume's do.
+  CHECK(alarms(0.15) == 0);  // the default
+  // A shore fire's plume seen against the lake still raises the alarm.
+  auto d = make(Method::m3, Variant::adaptive, shore);
+  CHECK(run(*d, 40, 0.65).alarm_on_plume);
+}
+
 TEST_CASE("Method 3 adaptive: on far ground the growth test reads a shorter span",
           "[detect][adaptive]") {
   // A plume growing from frame 10 on, without the young path (young_span_s 0), so that the
