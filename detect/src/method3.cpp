@@ -183,11 +183,12 @@ struct Method3Params {
   // its box when the alarm is raised. Where a cloud's shadow leaves a lake, a band of it lights
   // up in glitter: a thin strip along the shore with sparkles scattered up the water above it,
   // one region that grows and rises in place and stands on the shore, sparse from its first
-  // frame, so that the ratio above does not fall (seed 18's clear16: 50-320 px filling 0.08-0.18
-  // of boxes up to 83 x 50 px, 62 false-alarm frames). Our choice (0 = off): below the sparsest
-  // shore plume at its raise over seeds 1-24, 0.17 (seed 14's smoke06, a plume the wind lays
-  // over the lake; the others 0.23 or more); 0.2 takes 20 more false-alarm frames on seeds 17-20
-  // and 7 of that plume's frames (docs/EVALUATION.md, thirty-fourth pass).
+  // frame, so that the ratio above does not fall (seed 18's clear16: regions of up to 320 px,
+  // half of its raises filling 0.08-0.14 of boxes up to 83 x 50 px; 62 false-alarm frames, 28
+  // with the rule). Our choice (0 = off): below the sparsest shore plume at its raise over seeds
+  // 1-24, 0.17 (seed 14's smoke06, a plume the wind lays over the lake; the others 0.23 or
+  // more); 0.2 takes 20 more false-alarm frames on seeds 17-20 and 7 of that plume's frames
+  // (docs/EVALUATION.md, thirty-fourth pass).
   double water_fill_min = 0.15;
   // A plume is a new layer, not the background moved: an alarm is not raised on a region
   // whose change over it and kShiftMarginPx around it a small shift of the background explains
