@@ -83,6 +83,14 @@ int method3_alarms(const std::map<std::string, double>& overrides, int frames,
   return alarms;
 }
 
+// Maps of a lake shore: risk-free water above row kBaseRow, land from it down.
+SceneMaps shore_maps() {
+  auto shore = flat_maps(kSize, 2.0);
+  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
+  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  return shore;
+}
+
 // Terrain seen through haze: the test texture blended towards a haze colour.
 cv::Mat hazy_background(double texture_weight, cv::Scalar haze) {
   cv::Mat bg;
@@ -205,9 +213,7 @@ TEST_CASE("Method 3 finds the plume on land and nothing in a static scene", "[de
   auto on_water = make(Method::m3, Variant::adaptive, water);
   CHECK(run(*on_water, 40, 0.65).alarm_frames == 0);
   // A shore fire: the plume rises from land on row 160 and is seen against the lake behind it.
-  auto shore = flat_maps(kSize, 2.0);
-  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
-  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  const SceneMaps shore = shore_maps();
   auto on_shore = make(Method::m3, Variant::adaptive, shore);
   CHECK(run(*on_shore, 40, 0.65).alarm_on_plume);
   // The context rule alone: the plume also passes when the land begins within 3 px below its
@@ -331,9 +337,7 @@ TEST_CASE("Method 3 adaptive: on water the young path reads dynamics_steps obser
   // The plume of the shore test above ("Method 3 finds the plume on land ..."): rising from
   // land on row kBaseRow and seen against the lake behind it, its region's context is water.
   auto land = flat_maps(kSize, 2.0);
-  auto shore = flat_maps(kSize, 2.0);
-  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
-  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  const SceneMaps shore = shore_maps();
   const auto first_alarm = [&](const SceneMaps& maps, double young_steps) {
     auto d = make(Method::m3, Variant::adaptive, maps, {}, {{"young_steps", young_steps}});
     return run(*d, 40, 0.65).first_alarm_frame;
@@ -1157,7 +1161,7 @@ cv::Mat sparse_band_frame(int k) {
   frame(cv::Rect(0, kBaseRow, kSize.width, kSize.height - kBaseRow)).setTo(cv::Scalar(70, 110, 50));
   if (k >= 10) {
     const cv::Vec3b sparkle(200, 200, 200);
-    frame(cv::Rect(120, kBaseRow - 1, 81, 1)).setTo(cv::Scalar(200, 200, 200));
+    frame(cv::Rect(120, kBaseRow - 1, 81, 1)).setTo(cv::Scalar(sparkle));
     for (int m = 1; m <= std::min(2 * (k - 9), 24); ++m)
       for (int u : {120, 200})
         frame.at<cv::Vec3b>(kBaseRow - 1 - 5 * m, u) = sparkle;
@@ -1169,9 +1173,7 @@ cv::Mat sparse_band_frame(int k) {
 
 TEST_CASE("Method 3 adaptive: a sparse band of sparkles on a lake raises no alarm",
           "[detect][m3]") {
-  auto shore = flat_maps(kSize, 2.0);
-  shore.pixel_class(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(3);
-  shore.fri(cv::Rect(0, 0, kSize.width, kBaseRow)).setTo(0.0f);
+  const SceneMaps shore = shore_maps();
   const auto alarms = [&](double water_fill_min) {
     auto d = make(Method::m3, Variant::adaptive, shore, {}, {{"water_fill_min", water_fill_min}});
     int n = 0;
