@@ -357,8 +357,8 @@ AreaPair comparable_areas(int pixels_now, double coverage_now_m2, int pixels_bef
   return {pixels_now * coverage_m2, pixels_before * coverage_m2};
 }
 
-bool passes_min_area(const Region& region) {
-  return region.area_min_m2 >= paper::kMinRegionArea_m2;
+bool passes_min_area(const Region& region, double largest_area_m2) {
+  return std::max(region.area_min_m2, largest_area_m2) >= paper::kMinRegionArea_m2;
 }
 
 bool passes_growth(double area_now_m2, double area_before_m2, double dt_s) {

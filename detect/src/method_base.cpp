@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -133,7 +134,11 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     bool rules = true;
     // §5 rules. A region with no ground pixel (all sky) has no area and no risk: it fails them.
     if (on.min_area) {
-      const bool ok = measured && passes_min_area(r);
+      // The track's largest area so far (AdaptationParams::min_area_of_track): smoke does not
+      // shrink while it is being confirmed, its segmented region does.
+      if (measured) track.largest_area_m2 = std::max(track.largest_area_m2, r.area_min_m2);
+      const double largest_m2 = params.min_area_of_track > 0 ? track.largest_area_m2 : 0.0;
+      const bool ok = measured && passes_min_area(r, largest_m2);
       r.stages_passed |= ok ? stage::min_area : 0;
       rules &= ok;
     }

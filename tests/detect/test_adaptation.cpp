@@ -844,6 +844,10 @@ TEST_CASE("the §5 region rules: 30 m^2, mu +- 6 sigma growth, FRI", "[detect]")
   CHECK(twenty.area_min_m2 == Approx(20));
   CHECK_FALSE(passes_min_area(twenty));
   CHECK(passes_min_area(forty));
+  // Of a track whose regions have measured 40 m^2, the 20 m^2 region passes; of one whose
+  // largest was 25 m^2 it does not.
+  CHECK(passes_min_area(twenty, forty.area_min_m2));
+  CHECK_FALSE(passes_min_area(twenty, 25.0));
 
   CHECK(passes_growth(160.4, 0, 10));        // 16.04 m^2/s, the mean
   CHECK(passes_growth(4740, 0, 10));         // 474 m^2/s: just inside mu + 6 sigma

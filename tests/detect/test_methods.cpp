@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -778,16 +779,88 @@ TEST_CASE("a track that stood on the shore keeps its risk when the smoke drifts 
   CHECK(short_stay.seen_off_land >= 30);
 }
 
+namespace {
+
+// A plume that grows to a radius of 12 px and holds it, but for every third frame from frame 20
+// on, on which it shows a radius of 9 px only (a faint edge the segmentation drops).
+cv::Mat hovering_plume_frame(const cv::Mat& bg, int k) {
+  if (k < 10) return vigil::test::with_noise(bg, k);
+  int radius = std::min(8 + (k - 10) / 2, 12);
+  if (k >= 20 && k % 3 == 0) radius = 9;
+  return vigil::test::with_noise(
+      vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.5), k);
+}
+
+// Per frame, the pixel count of the region on the source (0: none), and the frames with an
+// alarm on it, of a Method 1 adaptive detector with the min-area rule alone.
+struct Hovering {
+  std::vector<int> pixels;
+  int alarm_frames = 0;
+};
+Hovering run_hovering(float coverage_m2, double min_area_of_track) {
+  AdaptationSwitches min_area_only = AdaptationSwitches::none();
+  min_area_only.min_area = true;
+  DetectorConfig c;
+  c.method = Method::m1;
+  c.variant = Variant::adaptive;
+  c.adaptations = min_area_only;
+  c.adaptation_params.min_area_of_track = min_area_of_track;
+  auto d = make_detector(c, flat_maps(kSize, coverage_m2));
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  Hovering out;
+  for (int k = 0; k < 60; ++k) {
+    int pixels = 0;
+    for (const auto& r : d->process(hovering_plume_frame(bg, k), k).regions)
+      if (r.bbox.contains(kSource)) {
+        pixels = std::max(pixels, r.pixel_count);
+        out.alarm_frames += r.alarm;
+      }
+    out.pixels.push_back(pixels);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("adaptive variants: the 30 m^2 rule reads the largest area a track has measured",
+          "[detect][adaptive]") {
+  // At 1 m^2 per pixel every region passes: the pixel counts of the full and the thin frames.
+  const Hovering measured = run_hovering(1.0f, 1.0);
+  REQUIRE(measured.alarm_frames > 0);
+  int full_px = INT_MAX, thin_px = 0;
+  for (int k = 30; k < 60; ++k) {
+    if (measured.pixels[k] == 0) continue;
+    if (k % 3 == 0)
+      thin_px = std::max(thin_px, measured.pixels[k]);
+    else
+      full_px = std::min(full_px, measured.pixels[k]);
+  }
+  REQUIRE(thin_px > 0);
+  REQUIRE(full_px > thin_px);
+  // A coverage at which the full frames measure 30 m^2 or more and the thin ones less.
+  const float coverage_m2 = float(30.0 / std::sqrt(double(full_px) * thin_px));
+  // Each frame's own area: a thin frame every three restarts the 6 consecutive passes Method 1
+  // confirms over, and no alarm is raised.
+  CHECK(run_hovering(coverage_m2, 0.0).alarm_frames == 0);
+  // The track's largest: the plume was 30 m^2 and is smoke still.
+  CHECK(run_hovering(coverage_m2, 1.0).alarm_frames >= 20);
+}
+
 TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",
           "[detect][adaptive]") {
   // Coverage 2 m^2 per pixel below row 125 and 0.001 above: the plume alarms while its top is
   // below that row, then, once it has risen past it (frame 30 on), its smallest coverage puts
-  // it below 30 m^2 and the region fails the rule; the alarm stands.
+  // it below 30 m^2 and the region fails the rule; the alarm stands. The rule reads each
+  // frame's own area here (min_area_of_track 0): with the track's largest, the region passes it.
   for (Method m : {Method::m1, Method::m2, Method::m3}) {
     INFO(to_string(m));
     auto maps = flat_maps(kSize, 2.0);
     maps.coverage_m2.rowRange(0, 125).setTo(0.001f);
-    auto d = make(m, Variant::adaptive, maps);
+    DetectorConfig c;
+    c.method = m;
+    c.variant = Variant::adaptive;
+    c.adaptation_params.min_area_of_track = 0;
+    auto d = make_detector(c, maps);
     const cv::Mat bg = vigil::test::textured_background(kSize);
     const double opacity = m == Method::m3 ? 0.65 : 0.5;
     int first_alarm = -1, failing_alarmed = 0;

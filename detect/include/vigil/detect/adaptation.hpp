@@ -106,7 +106,9 @@ AreaPair comparable_areas(int pixels_now, double coverage_now_m2, int pixels_bef
 // §5 rules. The growth rule needs the area a while ago (none: passes). The FRI rule judges the
 // region's foot_fri (our choice, see docs/DETECTORS.md): the paper's mean over the whole region
 // rejects a shore fire whose plume is seen against the lake behind it.
-bool passes_min_area(const Region& region);
+// passes_min_area: the region's conservative area, or the largest its track has measured
+// (largest_area_m2; 0 = none), reaches 30 m^2.
+bool passes_min_area(const Region& region, double largest_area_m2 = 0);
 bool passes_growth(double area_now_m2, double area_before_m2, double dt_s);
 bool passes_fri(const Region& region, const AdaptationParams& params);
 // How long smoke at distance_m can keep its region's outline unchanged, s

@@ -147,6 +147,15 @@ struct AdaptationParams {
   // each, with the flip rule of Method 3's dynamics, Track::returned; before that rule, fa was
   // 0.012 at 4 and 0.013 at 3, docs/EVALUATION_HISTORY.md).
   double candidate_floor_px = 2.0;
+  // With the min-area rule, a region passes it when its track's regions have measured 30 m^2
+  // or more, in this frame or an earlier one (our choice, thirty-fifth pass, docs/EVALUATION.md;
+  // 0 = each frame's own area, as §5 states the rule): smoke does not shrink while it is being
+  // confirmed, but the segmented region of a near plume, read at its nearest pixel's coverage,
+  // hovers about 30 m^2 as the segmentation takes in and drops its faint edge pixels, and one
+  // frame under 30 m^2 restarts the consecutive passes an alarm needs. Seed 35's smoke00, 1.1
+  // km away: 53-54 px of 0.58 m^2, 31 m^2 on frames 28-30 and 29 m^2 on frame 31; Method 1
+  // adaptive found it in no frame (standard 21).
+  double min_area_of_track = 1.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;

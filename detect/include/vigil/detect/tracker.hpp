@@ -44,6 +44,9 @@ struct Track {
   // raised, 0 while there is none.
   int alarm_frames = 0;
   std::deque<Observation> history;  // oldest first, at most kHistory
+  // The largest conservative area its regions have measured so far, m^2 (the min-area rule,
+  // AdaptationParams::min_area_of_track).
+  double largest_area_m2 = 0;
   // The lowest of its regions' own ground points so far (placement.hpp).
   std::optional<cv::Point> lowest_ground_px;
   // Where the region of the raised alarm last stood on land (its foot touched terrain, not
