@@ -154,7 +154,7 @@ struct AdaptationParams {
   // hovers about 30 m^2 as the segmentation takes in and drops its faint edge pixels, and one
   // frame under 30 m^2 restarts the consecutive passes an alarm needs. Seed 35's smoke00, 1.1
   // km away: 53-54 px of 0.58 m^2, 31 m^2 on frames 28-30 and 29 m^2 on frame 31; Method 1
-  // adaptive found it in no frame (standard 21).
+  // adaptive found it in no frame (standard 21), with this rule in 17.
   double min_area_of_track = 1.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
