@@ -103,15 +103,23 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
   const auto& on = config_.adaptations;
   const auto& params = config_.adaptation_params;
   FrameResult out;
+  // Every region is measured before any is judged: a piece of a plume seen against the sky
+  // takes its measure from the piece below it (measure_sky_pieces).
+  out.regions.resize(candidates.size());
+  std::vector<bool> is_measured(candidates.size());
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    Candidate& c = candidates[i];
+    Region& r = out.regions[i];
+    r.track_id = tracks[i]->id;
+    r.bbox = candidates[i].bbox;
+    r.pixel_count = candidates[i].pixel_count;
+    r.mask = std::move(candidates[i].mask);
+    is_measured[i] = measure_region(maps_, r, parameter_maps_.crest_near_side);
+  }
+  if (params.sky_piece_measure > 0) measure_sky_pieces(out.regions, is_measured);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    Region& r = out.regions[i];
     Track& track = *tracks[i];
-    Region r;
-    r.track_id = track.id;
-    r.bbox = c.bbox;
-    r.pixel_count = c.pixel_count;
-    r.mask = std::move(c.mask);
-    const bool measured = measure_region(maps_, r, parameter_maps_.crest_near_side);
+    const bool measured = is_measured[i];
     if (r.ground_px && (!track.lowest_ground_px || r.ground_px->y > track.lowest_ground_px->y))
       track.lowest_ground_px = r.ground_px;
     // Pooled over seeds 1-4, when the foot and the source were added: Method 3 adaptive cd
@@ -216,7 +224,6 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // A raised alarm stays while the track is seen and has not failed kReleaseFrames times in a
     // row, in both variants alike: clues flicker frame to frame on a plume that is still there.
     r.alarm = track.alarmed && track.alarm_frames >= report_from_frame(track);
-    out.regions.push_back(std::move(r));
   }
   std::vector<std::optional<cv::Point>> track_lowest;
   for (const Track* track : tracks)

@@ -44,6 +44,40 @@ void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region) {
   }
 }
 
+void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured) {
+  const std::vector<bool> own = measured;  // lenders: regions measured from their own pixels
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    if (own[i]) continue;
+    const cv::Rect& box = regions[i].bbox;
+    const int bottom_v = box.y + box.height - 1;
+    std::optional<std::size_t> below;
+    for (std::size_t j = 0; j < regions.size(); ++j) {
+      const Region& piece = regions[j];
+      if (!own[j] || !piece.ground_px || mostly_water(piece) || piece.pixel_count <= 0 ||
+          piece.bbox.y > bottom_v + kPlumePieceGapPx || piece.ground_px->y <= bottom_v ||
+          column_gap_px(box, piece.bbox) > kPlumePieceGapPx)
+        continue;
+      if (!below || piece.ground_px->y > regions[*below].ground_px->y) below = j;
+    }
+    if (!below) continue;
+    const Region& piece = regions[*below];
+    Region& sky = regions[i];
+    const double coverage_m2 = piece.area_min_m2 / piece.pixel_count;
+    sky.area_min_m2 = sky.area_sum_m2 = coverage_m2 * sky.pixel_count;
+    sky.distance_min_m = piece.distance_min_m;
+    sky.distance_median_m = piece.distance_median_m;
+    sky.mean_fri = piece.mean_fri;
+    sky.foot_fri = piece.foot_fri;
+    sky.foot_on_land = piece.foot_on_land;
+    sky.foot_coverage_m2 = std::min(piece.foot_coverage_m2, coverage_m2);
+    sky.ground_px = piece.ground_px;
+    sky.ground_distance_m = piece.ground_distance_m;
+    sky.lat_deg = piece.lat_deg;
+    sky.lon_deg = piece.lon_deg;
+    measured[i] = true;
+  }
+}
+
 void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
                          const std::vector<std::optional<cv::Point>>& track_lowest) {
   if (maps.empty()) return;

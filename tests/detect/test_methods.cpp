@@ -846,6 +846,68 @@ TEST_CASE("adaptive variants: the 30 m^2 rule reads the largest area a track has
   CHECK(run_hovering(coverage_m2, 1.0).alarm_frames >= 20);
 }
 
+namespace {
+
+// A plume leaning over a skyline (row kSkylineRow; sky above it in the maps), segmented in two:
+// a base disc of 6 px on the land below and, 12 rows above it, a body against the sky growing
+// to 14 px. Per run of a Method 1 adaptive detector with the min-area rule alone: the frames
+// with an alarm on the body, and the lowest ground row an alarm region had.
+constexpr int kSkylineRow = 140;
+struct Leaning {
+  int body_alarm_frames = 0;
+  int alarm_ground_row = -1;
+};
+Leaning run_leaning(double sky_piece_measure) {
+  AdaptationSwitches min_area_only = AdaptationSwitches::none();
+  min_area_only.min_area = true;
+  DetectorConfig c;
+  c.method = Method::m1;
+  c.variant = Variant::adaptive;
+  c.adaptations = min_area_only;
+  c.adaptation_params.sky_piece_measure = sky_piece_measure;
+  // 0.1 m^2 per pixel: the base, segmented with its feathered edge to about 200 px, measures
+  // under 30 m^2, the body (300-800 px) over it.
+  SceneMaps maps = flat_maps(kSize, 0.1);
+  maps.pixel_class.rowRange(0, kSkylineRow).setTo(pixel_class::sky);
+  maps.coverage_m2.rowRange(0, kSkylineRow).setTo(NAN);
+  maps.distance_m.rowRange(0, kSkylineRow).setTo(NAN);
+  maps.fri.rowRange(0, kSkylineRow).setTo(NAN);
+  auto d = make_detector(c, maps);
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const cv::Point base(160, 152);
+  Leaning out;
+  for (int k = 0; k < 50; ++k) {
+    cv::Mat frame = bg;
+    const int body_radius = std::min(8 + (k - 10) / 2, 14);
+    const cv::Point body(160, kSkylineRow - 6 - body_radius);
+    if (k >= 10)
+      frame = vigil::test::with_plume(vigil::test::with_plume(bg, base, 6, 0.5), body, body_radius,
+                                      0.5);
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions) {
+      if (!r.alarm) continue;
+      out.body_alarm_frames += r.bbox.contains(body);
+      if (r.ground_px) out.alarm_ground_row = std::max(out.alarm_ground_row, r.ground_px->y);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("adaptive variants: a plume's body against the sky is measured at its base's ground",
+          "[detect][adaptive]") {
+  // Without the sky piece's measure the base is under 30 m^2 and the body has no area: no
+  // alarm at all.
+  const Leaning apart = run_leaning(0.0);
+  CHECK(apart.body_alarm_frames == 0);
+  CHECK(apart.alarm_ground_row == -1);
+  // With it, the body is counted at the base's coverage and alarms, located where the base
+  // stands on the land.
+  const Leaning joined = run_leaning(1.0);
+  CHECK(joined.body_alarm_frames >= 20);
+  CHECK(joined.alarm_ground_row >= kSkylineRow);
+}
+
 TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",
           "[detect][adaptive]") {
   // Coverage 2 m^2 per pixel below row 125 and 0.001 above: the plume alarms while its top is

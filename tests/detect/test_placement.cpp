@@ -113,3 +113,46 @@ TEST_CASE("a region on the lake rises from the shore below it", "[detect]") {
   place_ground_points(maps, far_out);
   CHECK(far_out[0].ground_px.value() == cv::Point(10, 11));
 }
+
+TEST_CASE("a region against the sky is measured as the piece of plume below it", "[detect]") {
+  // Sky above row 40, the near ridge (600 m, 0.2 m^2 per pixel) below it.
+  SceneMaps maps = ridge_maps();
+  maps.pixel_class(cv::Rect(0, 0, 96, 40)).setTo(pixel_class::sky);
+  Region body;
+  body.bbox = {10, 20, 6, 10};  // rows 20-29, all sky
+  body.mask = cv::Mat1b(body.bbox.size(), 255);
+  body.pixel_count = body.bbox.area();
+  REQUIRE_FALSE(measure_region(maps, body));
+  const Region base = measured(maps, {12, 40, 5, 9});  // rows 40-48, 11 rows below
+  std::vector<Region> regions = {body, base};
+  std::vector<bool> is_measured = {false, true};
+  measure_sky_pieces(regions, is_measured);
+  CHECK(is_measured[0]);
+  CHECK(regions[0].area_min_m2 == Approx(0.2 * 60));
+  CHECK(regions[0].distance_median_m == 600);
+  CHECK(regions[0].foot_fri == Approx(0.6));
+  CHECK(regions[0].foot_on_land);
+  CHECK(regions[0].ground_px.value() == base.ground_px.value());
+  CHECK(regions[0].lat_deg.value() == Approx(45.0 + 48 * 1e-4));
+  CHECK(regions[1].area_min_m2 == Approx(0.2 * 45));  // the lender keeps its own
+
+  SECTION("not from a region too far below or beside it, nor from another sky region") {
+    Region other_sky = body;
+    other_sky.bbox = {10, 31, 6, 5};  // rows 31-35, just below, sky too
+    std::vector<Region> apart = {body, measured(maps, {12, 60, 5, 9}),
+                                 measured(maps, {50, 40, 5, 9}), other_sky};
+    std::vector<bool> apart_measured = {false, true, true, false};
+    measure_sky_pieces(apart, apart_measured);
+    CHECK_FALSE(apart_measured[0]);
+    CHECK_FALSE(apart_measured[3]);
+    CHECK(apart[0].area_min_m2 == 0);
+  }
+  SECTION("not from glitter on water") {
+    SceneMaps lake = maps;
+    lake.pixel_class(cv::Rect(0, 40, 96, 20)).setTo(pixel_class::water);
+    std::vector<Region> on_lake = {body, measured(lake, {12, 40, 5, 9})};
+    std::vector<bool> lake_measured = {false, true};
+    measure_sky_pieces(on_lake, lake_measured);
+    CHECK_FALSE(lake_measured[0]);
+  }
+}

@@ -156,6 +156,15 @@ struct AdaptationParams {
   // km away: 53-54 px of 0.58 m^2, 31 m^2 on frames 28-30 and 29 m^2 on frame 31; Method 1
   // adaptive found it in no frame (standard 21), with this rule in 17.
   double min_area_of_track = 1.0;
+  // A region with no ground pixel (all sky, or beyond the DEM) that stands on another region,
+  // the piece below it, is measured as that piece's smoke (measure_sky_pieces, placement.hpp;
+  // our choice, thirty-sixth pass, docs/EVALUATION.md; 0 = such a region has no area and no
+  // risk and fails the rules, as until then). A near plume leaning over a skyline is segmented
+  // in two: its base on the land and its body against the sky, which the §5 area counts at the
+  // ground's smallest coverage when both lie in one region (measure_region). Seed 39's smoke08,
+  // 0.9 km away: a base of 60-75 px of 0.4 m^2 (24-29 m^2) under a body of up to 300 px;
+  // Method 3 adaptive found it in no frame (standard 69).
+  double sky_piece_measure = 1.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
   double growth_window_s = 5.0;
