@@ -140,7 +140,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.stages_passed = verdict.stages;
     r.score = verdict.score;
     bool rules = true;
-    // §5 rules. A region with no ground pixel (all sky) has no area and no risk: it fails them.
+    // §5 rules. A region with no ground pixel (all sky) has no area and no risk: it fails them,
+    // unless it took the measure of the piece of plume below it (measure_sky_pieces).
     if (on.min_area) {
       // The track's largest area so far (AdaptationParams::min_area_of_track): smoke does not
       // shrink while it is being confirmed, its segmented region does.

@@ -797,13 +797,18 @@ struct Hovering {
   std::vector<int> pixels;
   int alarm_frames = 0;
 };
-Hovering run_hovering(float coverage_m2, double min_area_of_track) {
-  AdaptationSwitches min_area_only = AdaptationSwitches::none();
-  min_area_only.min_area = true;
+// A Method 1 adaptive detector's config with the min-area rule alone.
+DetectorConfig m1_with_min_area_alone() {
   DetectorConfig c;
   c.method = Method::m1;
   c.variant = Variant::adaptive;
-  c.adaptations = min_area_only;
+  c.adaptations = AdaptationSwitches::none();
+  c.adaptations.min_area = true;
+  return c;
+}
+
+Hovering run_hovering(float coverage_m2, double min_area_of_track) {
+  DetectorConfig c = m1_with_min_area_alone();
   c.adaptation_params.min_area_of_track = min_area_of_track;
   auto d = make_detector(c, flat_maps(kSize, coverage_m2));
   const cv::Mat bg = vigil::test::textured_background(kSize);
@@ -858,12 +863,7 @@ struct Leaning {
   int alarm_ground_row = -1;
 };
 Leaning run_leaning(double sky_piece_measure) {
-  AdaptationSwitches min_area_only = AdaptationSwitches::none();
-  min_area_only.min_area = true;
-  DetectorConfig c;
-  c.method = Method::m1;
-  c.variant = Variant::adaptive;
-  c.adaptations = min_area_only;
+  DetectorConfig c = m1_with_min_area_alone();
   c.adaptation_params.sky_piece_measure = sky_piece_measure;
   // 0.1 m^2 per pixel: the base, segmented with its feathered edge to about 200 px, measures
   // under 30 m^2, the body (300-800 px) over it.

@@ -18,6 +18,16 @@ void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region);
 // begin, px (our choice, measured on seeds 1-8, docs/DETECTORS.md "Ground point").
 inline constexpr int kPlumePieceGapPx = 24;
 
+// A region with no ground pixel (all sky, or beyond the DEM; measured[i] false for
+// regions[i]) standing on a piece below it - a measured region, not mostly water, whose box
+// begins within kPlumePieceGapPx below the region's box and lies within kPlumePieceGapPx beside
+// it, and whose ground point lies below the region's box (the lowest such) - is the body of
+// that piece's plume, seen against the sky: it takes the piece's distances, risk, foot and
+// ground point, and its area is its pixel count at the piece's conservative coverage per pixel
+// (§5's min coverage, at which measure_region counts a plume's sky pixels when both lie in one
+// region). Its measured[i] turns true. Only measured regions lend: a measure is not passed on.
+void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured);
+
 // A plume seen in front of terrain far behind it is often segmented in pieces, and its base
 // fades from the foreground as the background learns it; the region's own lowest pixel then
 // shows the terrain behind the smoke (a 0.5 km plume's piece "at 14 km"). Three corrections, in
@@ -37,16 +47,6 @@ inline constexpr int kPlumePieceGapPx = 24;
 //   it a piece or an earlier foot on the near land.
 // Only the ground point, its distance and position move; areas, distances and risk stay the
 // region's own, and no detection decision reads this (it runs after them).
-// A region with no ground pixel (all sky, or beyond the DEM; measured[i] false for
-// regions[i]) standing on a piece below it - a measured region, not mostly water, whose box
-// begins within kPlumePieceGapPx below the region's box and lies within kPlumePieceGapPx beside
-// it, and whose ground point lies below the region's box (the lowest such) - is the body of
-// that piece's plume, seen against the sky: it takes the piece's distances, risk, foot and
-// ground point, and its area is its pixel count at the piece's conservative coverage per pixel
-// (§5's min coverage, at which measure_region counts a plume's sky pixels when both lie in one
-// region). Its measured[i] turns true. Only measured regions lend: a measure is not passed on.
-void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured);
-
 void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
                          const std::vector<std::optional<cv::Point>>& track_lowest = {});
 
