@@ -139,6 +139,8 @@ TEST_CASE("a region against the sky is measured as the piece of plume below it",
   SECTION("not from a region too far below or beside it, nor from another sky region") {
     Region other_sky = body;
     other_sky.bbox = {10, 31, 6, 5};  // rows 31-35, just below, sky too
+    other_sky.mask = cv::Mat1b(other_sky.bbox.size(), 255);
+    other_sky.pixel_count = other_sky.bbox.area();
     std::vector<Region> apart = {body, measured(maps, {12, 60, 5, 9}),
                                  measured(maps, {50, 40, 5, 9}), other_sky};
     std::vector<bool> apart_measured = {false, true, true, false};
