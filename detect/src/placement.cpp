@@ -13,6 +13,13 @@ int column_gap_px(const cv::Rect& a, const cv::Rect& b) {
   return std::max({0, b.x - (a.x + a.width), a.x - (b.x + b.width)});
 }
 
+// Whether other lies within a plume piece's reach below box: it begins within kPlumePieceGapPx
+// below box's lowest row and lies within kPlumePieceGapPx beside it.
+bool within_piece_reach(const cv::Rect& box, const cv::Rect& other) {
+  return other.y <= box.y + box.height - 1 + kPlumePieceGapPx &&
+         column_gap_px(box, other) <= kPlumePieceGapPx;
+}
+
 // Fire does not burn on water: a ground point there moves down its column to the first terrain
 // pixel within kPlumePieceGapPx, the shore a shore fire's plume rises from (seen against the
 // lake behind it, Method 3's water context).
@@ -54,8 +61,7 @@ void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measure
     for (std::size_t j = 0; j < regions.size(); ++j) {
       const Region& piece = regions[j];
       if (!own[j] || !piece.ground_px || mostly_water(piece) || piece.pixel_count <= 0 ||
-          piece.bbox.y > bottom_v + kPlumePieceGapPx || piece.ground_px->y <= bottom_v ||
-          column_gap_px(box, piece.bbox) > kPlumePieceGapPx)
+          piece.ground_px->y <= bottom_v || !within_piece_reach(box, piece.bbox))
         continue;
       if (!below || piece.ground_px->y > regions[*below].ground_px->y) below = j;
     }
@@ -96,8 +102,7 @@ void place_ground_points(const SceneMaps& maps, std::vector<Region>& regions,
     for (std::size_t j = 0; j < regions.size(); ++j) {
       if (j == at || !own[j] || on_water[j]) continue;
       const cv::Rect& other = regions[j].bbox;
-      if (own[j]->y <= own[at]->y || other.y > box.y + box.height - 1 + kPlumePieceGapPx ||
-          column_gap_px(box, other) > kPlumePieceGapPx ||
+      if (own[j]->y <= own[at]->y || !within_piece_reach(box, other) ||
           !(distance_at(*own[j]) < distance_at(*own[at])))
         continue;
       if (!below || own[j]->y > own[*below]->y) below = j;
