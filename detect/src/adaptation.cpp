@@ -39,7 +39,7 @@ constexpr int kFootGapPx = 2;
 // fire's smoke drifts over the lake behind it, a ridge fire's over the next valley), so what
 // the ground that burns is like is read where the smoke rises. Fills the region's foot_fri (the
 // highest risk there), foot_coverage_m2 (the smallest coverage) and foot_on_land.
-void measure_foot(const SceneMaps& maps, Region& region) {
+void measure_foot(const SceneMaps& maps, Region& region, double water_foot_lift_max_m) {
   double highest_fri = 0, smallest_coverage_m2 = INFINITY;
   any_column_foot(region.mask, [&](int x, int y) {
     const int u = region.bbox.x + x;
@@ -55,6 +55,21 @@ void measure_foot(const SceneMaps& maps, Region& region) {
   });
   region.foot_fri = highest_fri;
   region.foot_coverage_m2 = smallest_coverage_m2;
+  // AdaptationParams::water_foot_lift_max_m: the land below a lifted foot on water.
+  if (region.foot_on_land || !(water_foot_lift_max_m > 0) || !(maps.focal_length_px > 0) ||
+      maps.fri.empty() || !mostly_water(region))
+    return;
+  // A region lifted above the land by more than half its height does not stand on it.
+  const int reach_px = std::min(kPlumePieceGapPx, region.bbox.height / 2);
+  any_column_foot(region.mask, [&](int x, int y) {
+    const cv::Point foot(region.bbox.x + x, region.bbox.y + y);
+    const auto land = land_below_water(maps, foot, reach_px);
+    if (land &&
+        (land->y - foot.y) * double(maps.distance_m(land->y, land->x)) / maps.focal_length_px <=
+            water_foot_lift_max_m)
+      region.foot_fri = std::max(region.foot_fri, double(maps.fri(land->y, land->x)));
+    return false;  // every column
+  });
 }
 
 // log(D) per pixel, sky (no ground point) at d_max_m: what A.5.1's g and the edges are read from.
@@ -288,7 +303,8 @@ std::vector<Candidate> candidates_by_area(const cv::Mat1b& foreground, const Sce
   return candidates;
 }
 
-bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& crest_near_side) {
+bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& crest_near_side,
+                    double water_foot_lift_max_m) {
   if (maps.empty()) return false;
   double min_cov = INFINITY, min_cov_behind = INFINITY, sum_cov = 0, sum_fri = 0;
   int fri_n = 0, lowest_v = -1, lowest_u = -1, water_n = 0;
@@ -335,7 +351,7 @@ bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& cre
   region.distance_median_m = *mid;
   region.distance_min_m = *std::min_element(distances.begin(), distances.end());
   region.mean_fri = fri_n ? sum_fri / fri_n : 0.0;
-  measure_foot(maps, region);
+  measure_foot(maps, region, water_foot_lift_max_m);
   set_ground_point(maps, {lowest_u, lowest_v}, region);
   return true;
 }

@@ -113,7 +113,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     r.bbox = candidates[i].bbox;
     r.pixel_count = candidates[i].pixel_count;
     r.mask = std::move(candidates[i].mask);
-    is_measured[i] = measure_region(maps_, r, parameter_maps_.crest_near_side);
+    is_measured[i] =
+        measure_region(maps_, r, parameter_maps_.crest_near_side, params.water_foot_lift_max_m);
   }
   if (params.sky_piece_measure > 0) measure_sky_pieces(out.regions, is_measured);
   for (std::size_t i = 0; i < candidates.size(); ++i) {

@@ -20,27 +20,29 @@ bool within_piece_reach(const cv::Rect& box, const cv::Rect& other) {
          column_gap_px(box, other) <= kPlumePieceGapPx;
 }
 
-// Fire does not burn on water: a ground point there moves down its column to the first terrain
-// pixel within kPlumePieceGapPx, the shore a shore fire's plume rises from (seen against the
-// lake behind it, Method 3's water context).
+// A ground point on water moves down its column to the first terrain pixel within
+// kPlumePieceGapPx, the shore a shore fire's plume rises from (seen against the lake behind it,
+// Method 3's water context).
 cv::Point onto_land(const SceneMaps& maps, cv::Point p) {
-  if (maps.pixel_class(p.y, p.x) != pixel_class::water) return p;
-  const int last_v = std::min(p.y + kPlumePieceGapPx, maps.pixel_class.rows - 1);
-  for (int v = p.y + 1; v <= last_v; ++v) {
-    const std::uint8_t c = maps.pixel_class(v, p.x);
-    if (c == pixel_class::terrain) return {p.x, v};
-    if (c != pixel_class::water) break;
-  }
-  return p;
-}
-
-// Whether more of the region's pixels show water than land (measure_region counts them):
-// glitter, which sparkles on the water next to a shore plume, not a lower piece of it.
-bool mostly_water(const Region& region) {
-  return region.water_pixel_count > region.ground_pixel_count - region.water_pixel_count;
+  return land_below_water(maps, p, kPlumePieceGapPx).value_or(p);
 }
 
 }  // namespace
+
+std::optional<cv::Point> land_below_water(const SceneMaps& maps, cv::Point p, int reach_px) {
+  if (maps.pixel_class(p.y, p.x) != pixel_class::water) return std::nullopt;
+  const int last_v = std::min(p.y + reach_px, maps.pixel_class.rows - 1);
+  for (int v = p.y + 1; v <= last_v; ++v) {
+    const std::uint8_t c = maps.pixel_class(v, p.x);
+    if (c == pixel_class::terrain) return cv::Point(p.x, v);
+    if (c != pixel_class::water) break;
+  }
+  return std::nullopt;
+}
+
+bool mostly_water(const Region& region) {
+  return region.water_pixel_count > region.ground_pixel_count - region.water_pixel_count;
+}
 
 void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region) {
   region.ground_px = p;

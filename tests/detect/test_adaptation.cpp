@@ -826,6 +826,57 @@ TEST_CASE("the FRI rule reads the risk where the smoke rises", "[detect]") {
   CHECK_FALSE(passes_fri(over_tilt, params));
 }
 
+TEST_CASE("a plume seen against water reads the land its lifted foot rose from, within metres",
+          "[detect]") {
+  // A crest 1423 m away (1 m per pixel at f = 1423 px) with risk 0.6, rows 40 and below, in
+  // front of a lake 10 km away (risk 0) above it.
+  const cv::Size size(64, 64);
+  auto maps = flat_maps(size, 50.0, 0.0, 10000, 10000);
+  maps.focal_length_px = 1423;
+  maps.pixel_class(cv::Rect(0, 0, 64, 40)).setTo(pixel_class::water);
+  const cv::Rect crest(0, 40, 64, 24);
+  maps.pixel_class(crest).setTo(pixel_class::terrain);
+  maps.distance_m(crest).setTo(1423.0f);
+  maps.coverage_m2(crest).setTo(1.0f);
+  maps.fri(crest).setTo(0.6f);
+  AdaptationParams params;
+  const double lift_max_m = params.water_foot_lift_max_m;
+  REQUIRE(lift_max_m == 10);
+  // A region 20 rows tall, foot_lift_px rows of water between its lowest row and the crest.
+  const auto measured = [&](int foot_lift_px, double max_m, int height_px = 20) {
+    Region plume = rect_region(6, height_px, 40 - foot_lift_px - height_px);
+    REQUIRE(measure_region(maps, plume, {}, max_m));
+    return plume;
+  };
+  // Its lowest row 9 px above the crest (9 m there, under half its height): the crest's risk,
+  // though its foot does not stand on land.
+  const Region lifted = measured(8, lift_max_m);
+  CHECK(lifted.foot_fri == Approx(0.6));
+  CHECK_FALSE(lifted.foot_on_land);
+  CHECK(passes_fri(lifted, params));
+  // Without the rule, or 12 m above the crest, the water's: none.
+  CHECK(measured(8, 0).foot_fri == 0);
+  CHECK(measured(11, lift_max_m).foot_fri == 0);
+  CHECK_FALSE(passes_fri(measured(11, lift_max_m), params));
+  // A region 16 rows tall, lifted by more than half its height, does not stand on the crest.
+  CHECK(measured(8, lift_max_m, 18).foot_fri == Approx(0.6));
+  CHECK(measured(8, lift_max_m, 16).foot_fri == 0);
+  // 9 px above land 5 km away is 32 m: glitter on a lake, not a lifted plume base.
+  maps.distance_m(crest).setTo(5000.0f);
+  CHECK(measured(8, lift_max_m).foot_fri == 0);
+  maps.distance_m(crest).setTo(1423.0f);
+  // The reach goes through water only: a strip of sky (beyond the DEM) between ends it.
+  maps.pixel_class(cv::Rect(0, 36, 64, 1)).setTo(pixel_class::sky);
+  CHECK(measured(8, lift_max_m).foot_fri == 0);
+  maps.pixel_class(cv::Rect(0, 36, 64, 1)).setTo(pixel_class::water);
+  // A region mostly on land (its upper 12 rows on risk-free land behind the lake) is no plume
+  // seen against the water: its foot reads no land below.
+  maps.pixel_class(cv::Rect(0, 11, 64, 12)).setTo(pixel_class::terrain);
+  const Region mostly_land = measured(9, lift_max_m);  // rows 11..30: 12 on land, 8 on water
+  CHECK_FALSE(mostly_land.foot_on_land);
+  CHECK(mostly_land.foot_fri == 0);
+}
+
 TEST_CASE("the §5 region rules: 30 m^2, mu +- 6 sigma growth, FRI", "[detect]") {
   const cv::Size size(64, 64);
   const auto maps = flat_maps(size, 2.0);  // 2 m^2 per pixel

@@ -67,8 +67,12 @@ void variable_horizontal_box(const cv::Mat1b& in, const cv::Mat1b& radius_px, cv
 // foot coverage) from the pixels of its mask; fields stay 0 / empty without maps. Returns false
 // when the region has no pixel with a ground point (all sky): its area and risk are unknown.
 // With crest_near_side (ParameterMaps), the conservative area is read at the smallest coverage
-// among the region's ground pixels off it, when it has any.
-bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& crest_near_side = {});
+// among the region's ground pixels off it, when it has any. With water_foot_lift_max_m > 0, a
+// region mostly on water whose foot is off the land takes the highest risk of the land below
+// its columns' lowest pixels, through the water, within half its height and that many metres
+// at the land's distance (AdaptationParams::water_foot_lift_max_m); foot_on_land stays false.
+bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& crest_near_side = {},
+                    double water_foot_lift_max_m = 0);
 
 // The smallest coverage among the ground pixels of a mask at bbox, m^2; infinite when none of
 // its pixels sees ground (all sky).

@@ -18,6 +18,14 @@ void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region);
 // begin, px (our choice, measured on seeds 1-8, docs/DETECTORS.md "Ground point").
 inline constexpr int kPlumePieceGapPx = 24;
 
+// The first land pixel below the water pixel p, down its column through water only and within
+// reach_px; none when p is not water. Fire does not burn on water: smoke seen against a lake
+// rises from the shore (or crest) below it.
+std::optional<cv::Point> land_below_water(const SceneMaps& maps, cv::Point p, int reach_px);
+
+// Whether more of the region's pixels show water than land (measure_region counts them).
+bool mostly_water(const Region& region);
+
 // A region with no ground pixel (all sky, or beyond the DEM; measured[i] false for
 // regions[i]) standing on a piece below it - a measured region, not mostly water, whose box
 // begins within kPlumePieceGapPx below the region's box and lies within kPlumePieceGapPx beside
