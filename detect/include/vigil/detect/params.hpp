@@ -174,12 +174,12 @@ struct AdaptationParams {
   // seed 45's smoke01, 1.3 km away in front of a lake 8-10 km away, its region 13-22 rows tall, its
   // foot 3-7 px (3-7 m) above the crest; Method 1 adaptive found it in no frame (standard 27). In
   // metres, since glitter on the far lake lies as many pixels above a near crest (seed 1's clear22:
-  // 13 px above one 1.1 km away, 10.1 m); without the height limit, at 20 m Method 3 adaptive's
-  // false alarms on seeds 1-2 went 4 -> 27 frames. Half the height: glitter 3 px tall 20 px above a
-  // crest 0.6 km away (seed 18's clear22) and Method 2's bins of glitter 4 px tall 4 px above one 1
-  // km away (seed 14's clear19) raise 23 and 86 false-alarm frames with the whole height. The land
-  // so found does not count as the track standing on land (Track::stood_on_land): glitter tracks
-  // above a crest would settle there and pass the rule ever after.
+  // 13 px above one 1.1 km away, 10.1 m); with no height limit, at 20 m Method 3 adaptive's fa on
+  // seeds 1-2 went 0.001 -> 0.009. Half the height: glitter 3 px tall 20 px above a crest 0.6 km
+  // away (seed 18's clear22: 23 more false-alarm frames with no height limit) and Method 2's bins
+  // of glitter 4 px tall 4 px above one 1 km away (seed 14's clear19: 86 more with the whole
+  // height). The land so found does not count as the track standing on land (Track::stood_on_land):
+  // glitter tracks above a crest would settle there and pass the rule ever after.
   double water_foot_lift_max_m = 10.0;
   // Growth is measured over at least this span, s, so that 1-fps segmentation noise of a few
   // pixels is not read as a burst (our choice).
