@@ -38,7 +38,9 @@ constexpr int kFootGapPx = 2;
 // below it. Our choice: a plume stands in front of the terrain its upper pixels show (a shore
 // fire's smoke drifts over the lake behind it, a ridge fire's over the next valley), so what
 // the ground that burns is like is read where the smoke rises. Fills the region's foot_fri (the
-// highest risk there), foot_coverage_m2 (the smallest coverage) and foot_on_land.
+// highest risk there), foot_coverage_m2 (the smallest coverage) and foot_on_land. With
+// water_foot_lift_max_m > 0 (a region mostly on water: AdaptationParams::water_foot_lift_max_m),
+// a foot off the land takes the risk of the land below it.
 void measure_foot(const SceneMaps& maps, Region& region, double water_foot_lift_max_m) {
   double highest_fri = 0, smallest_coverage_m2 = INFINITY;
   any_column_foot(region.mask, [&](int x, int y) {
@@ -55,9 +57,8 @@ void measure_foot(const SceneMaps& maps, Region& region, double water_foot_lift_
   });
   region.foot_fri = highest_fri;
   region.foot_coverage_m2 = smallest_coverage_m2;
-  // AdaptationParams::water_foot_lift_max_m: the land below a lifted foot on water.
   if (region.foot_on_land || !(water_foot_lift_max_m > 0) || !(maps.focal_length_px > 0) ||
-      maps.fri.empty() || !mostly_water(region))
+      maps.fri.empty())
     return;
   // A region lifted above the land by more than half its height does not stand on it.
   const int reach_px = std::min(kPlumePieceGapPx, region.bbox.height / 2);
@@ -351,7 +352,7 @@ bool measure_region(const SceneMaps& maps, Region& region, const ColumnRuns& cre
   region.distance_median_m = *mid;
   region.distance_min_m = *std::min_element(distances.begin(), distances.end());
   region.mean_fri = fri_n ? sum_fri / fri_n : 0.0;
-  measure_foot(maps, region, water_foot_lift_max_m);
+  measure_foot(maps, region, mostly_water(region) ? water_foot_lift_max_m : 0.0);
   set_ground_point(maps, {lowest_u, lowest_v}, region);
   return true;
 }
