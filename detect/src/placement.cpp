@@ -76,7 +76,10 @@ void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measure
     sky.distance_median_m = piece.distance_median_m;
     sky.mean_fri = piece.mean_fri;
     sky.foot_fri = piece.foot_fri;
-    sky.foot_on_land = piece.foot_on_land;
+    // Not the piece's foot_on_land: the region's own foot is in the sky, and a track counts the
+    // frames its region stands on land (Track::stood_on_land) to keep that land's risk wherever
+    // it goes. Lent, it let clouds above a band of change on a near meadow settle on the land
+    // in 20 frames and pass Method 3's sky context (seed 51's clear17, docs/EVALUATION.md).
     sky.foot_coverage_m2 = std::min(piece.foot_coverage_m2, coverage_m2);
     sky.ground_px = piece.ground_px;
     sky.ground_distance_m = piece.ground_distance_m;

@@ -131,7 +131,11 @@ TEST_CASE("a region against the sky is measured as the piece of plume below it",
   CHECK(regions[0].area_min_m2 == Approx(0.2 * 60));
   CHECK(regions[0].distance_median_m == 600);
   CHECK(regions[0].foot_fri == Approx(0.6));
-  CHECK(regions[0].foot_on_land);
+  // The piece's risk, not its standing: the region's own foot is in the sky, so its track does
+  // not count the frame as one on land (Track::stood_on_land; a cloud above a band of change on
+  // the land would settle there in 20 frames and pass Method 3's sky context).
+  CHECK(base.foot_on_land);
+  CHECK_FALSE(regions[0].foot_on_land);
   CHECK(regions[0].ground_px.value() == base.ground_px.value());
   CHECK(regions[0].lat_deg.value() == Approx(45.0 + 48 * 1e-4));
   CHECK(regions[1].area_min_m2 == Approx(0.2 * 45));  // the lender keeps its own

@@ -30,10 +30,11 @@ bool mostly_water(const Region& region);
 // regions[i]) standing on a piece below it - a measured region, not mostly water, whose box
 // begins within kPlumePieceGapPx below the region's box and lies within kPlumePieceGapPx beside
 // it, and whose ground point lies below the region's box (the lowest such) - is the body of
-// that piece's plume, seen against the sky: it takes the piece's distances, risk, foot and
-// ground point, and its area is its pixel count at the piece's conservative coverage per pixel
-// (§5's min coverage, at which measure_region counts a plume's sky pixels when both lie in one
-// region). Its measured[i] turns true. Only measured regions lend: a measure is not passed on.
+// that piece's plume, seen against the sky: it takes the piece's distances, risk, foot risk and
+// ground point (not the piece's standing on land: foot_on_land stays false), and its area is its
+// pixel count at the piece's conservative coverage per pixel (§5's min coverage, at which
+// measure_region counts a plume's sky pixels when both lie in one region). Its measured[i] turns
+// true. Only measured regions lend: a measure is not passed on.
 void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured);
 
 // A plume seen in front of terrain far behind it is often segmented in pieces, and its base
