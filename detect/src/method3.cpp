@@ -26,6 +26,13 @@ constexpr int kSurroundInnerPx = 2, kSurroundOuterPx = 8;
 // frame-to-frame noise (1.3-2.7 grey on the suite), so that a ring whose mean only wanders does
 // not count (seed 1's clear21: a 12 x 5-px patch at 10 km, its ring at -1 grey).
 constexpr double kDimmedRingGrey = 3.0;
+// How much darker than the sky beside it, grey, the land a region covers must lie in the
+// background for Method3Params::sky_land_lift_share to ask that the region lighten it. Our
+// choice: far land lost in haze is as bright as the sky, and a plume in front of it is darker
+// (seed 10's smoke06, a 1.0-km plume against land 28 km away: 10-12 grey below the sky), while the
+// near meadow under a cloud's shadow lies 21-69 grey below it (seed 51's clear17, seed 44's
+// clear20).
+constexpr double kHazedLandMarginGrey = 16.0;
 // The margin around a region over which the shift test fits its change, px.
 constexpr int kShiftMarginPx = 2;
 
@@ -157,6 +164,16 @@ struct Method3Params {
   // Sky regions are exempt: grey smoke against bright sky can be darker than the sky. Pooled
   // over four suite seeds: fa 0.042 -> 0.021 standard, 0.031 -> 0.011 adaptive, cd unchanged.
   double lift_min_grey = 0;
+  // A region mostly in the sky that has at least this share of its pixels on land must lighten
+  // the land it covers, as a land region must (lift_min_grey, with the dimmed ring, lifts_land):
+  // its sky part is exempt, its land part is not (our choice; 0 = off). A cloud drifting in over
+  // a near meadow is segmented with the shadow it casts below it, one region mostly in the sky
+  // whose land part darkens by 6-24 grey (seed 51's clear17, 1 km: the adaptive variant's sky
+  // from the maps took a band of cloud and shadow 754 x 89 px for a plume in 48 frames, the
+  // standard variant in 13). A plume rising over a skyline lightens the land its base stands
+  // in front of. A quarter: the share of a plume's base when its body has risen above the
+  // skyline, not the row or two of a crest that a plume behind a ridge blurs into its region.
+  double sky_land_lift_share = 0.25;
   // A plume is a local change: the ring around its box (kSurroundInnerPx to kSurroundOuterPx
   // out) must change by less than this share of the region's own lift, if it changes the same
   // way (our choice; 0 = off). Haze thickening along a valley, or the light of a passing cloud,
@@ -238,6 +255,7 @@ struct Method3Params {
     t.add("frozen_steps", &frozen_steps);
     t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);
+    t.add("sky_land_lift_share", &sky_land_lift_share);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
     t.add("water_fill_min", &water_fill_min);
@@ -427,6 +445,20 @@ class Method3 final : public MethodBase {
     return around_grey <= -kDimmedRingGrey && lift_grey - around_grey > p_.lift_min_grey;
   }
 
+  // Whether a region mostly in the sky lightens the land it covers, where that is at least
+  // sky_land_lift_share of its pixels and lies kHazedLandMarginGrey or more below the sky part
+  // in the background; otherwise the sky's exemption holds.
+  bool lifts_land_part(const Candidate& c) const {
+    if (!(p_.sky_land_lift_share > 0)) return true;
+    const cv::Mat1b land = c.mask & (context_(c.bbox) == kLand);
+    if (cv::countNonZero(land) < p_.sky_land_lift_share * c.pixel_count) return true;
+    const cv::Mat1f background = background_.background()(c.bbox);
+    const cv::Mat1b sky = c.mask & (context_(c.bbox) == kSky);
+    if (cv::mean(background, sky)[0] - cv::mean(background, land)[0] < kHazedLandMarginGrey)
+      return true;
+    return lifts_land(c.bbox, mean_lift_grey(slow_luma_, background_.background(), c.bbox, land));
+  }
+
   // Whether the ring around box changed the way the region did (lift_grey), by at least
   // surround_lift_ratio_max of it.
   bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
@@ -472,7 +504,7 @@ class Method3 final : public MethodBase {
     // (Track::kept_land_risk, as the FRI rule reads it, method_base.cpp; at any risk, min_fri 0:
     // the context asks where the smoke stands, the FRI rule what burns there).
     const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
-    const bool lifts = where == kSky || lifts_land(c.bbox, lift_grey);
+    const bool lifts = where == kSky ? lifts_land_part(c) : lifts_land(c.bbox, lift_grey);
     const bool context_ok =
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||

@@ -401,6 +401,48 @@ TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow doe
   }
 }
 
+TEST_CASE("Method 3 adaptive: a region mostly in the sky must lighten the land it covers",
+          "[detect][m3][adaptive]") {
+  // The maps' sky above row 145, land below; in the frames a bright sky (209 grey) over hazy
+  // land. The test plume (base on row 160, growing upwards) soon has most of its pixels in the
+  // sky, where grey smoke may be darker than the sky and the lift test does not apply; its lower
+  // rows lie on the land. Blended towards grey 205 it lightens the land as smoke does; towards
+  // grey 100 it darkens it, as a cloud's shadow does under the cloud that moves in above it
+  // (seed 51's clear17).
+  constexpr int kSkyline = 145;
+  SceneMaps maps = flat_maps(kSize, 2.0);
+  maps.pixel_class.rowRange(0, kSkyline).setTo(pixel_class::sky);
+  maps.coverage_m2.rowRange(0, kSkyline).setTo(NAN);
+  maps.distance_m.rowRange(0, kSkyline).setTo(NAN);
+  maps.fri.rowRange(0, kSkyline).setTo(NAN);
+  const auto scene = [](double land_texture, cv::Scalar haze) {
+    cv::Mat bg = hazy_background(land_texture, haze);
+    bg.rowRange(0, kSkyline).setTo(cv::Scalar(215, 210, 205));
+    return bg;
+  };
+  const auto alarms = [&](const cv::Mat& bg, double grey, double share) {
+    auto d = make(Method::m3, Variant::adaptive, maps, {}, {{"sky_land_lift_share", share}});
+    int on_source = 0;
+    for (int k = 0; k < 40; ++k) {
+      const int radius = 8 + std::max(k - 10, 0) / 2;
+      cv::Mat frame = bg;
+      if (k >= 10)
+        frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, 0.5, grey);
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        on_source += r.alarm && r.bbox.contains(kSource);
+    }
+    return on_source;
+  };
+  const cv::Mat land = scene(0.3, cv::Scalar(150, 160, 150));  // 50-60 grey below the sky
+  CHECK(alarms(land, 205, 0.25) > 0);
+  CHECK(alarms(land, 100, 0.25) == 0);
+  CHECK(alarms(land, 100, 0) > 0);  // the rule off: the darkening passes as a sky region
+  // Far land lost in haze, 10 grey below the sky: smoke in front of it may be darker than it,
+  // as in front of the sky (seed 10's smoke06).
+  const cv::Mat hazed = scene(0.1, cv::Scalar(212, 212, 212));
+  CHECK(alarms(hazed, 100, 0.25) > 0);
+}
+
 TEST_CASE("Method 3: a young plume over green land keeps its tint and passes the colour model",
           "[detect][m3]") {
   // The test terrain is green (|G - B| 60 grey, +-20), and the plume blends it 40 % of the way to
@@ -1275,12 +1317,18 @@ cv::Mat raised_ridge_frame(int k) {
 
 TEST_CASE("Method 3: a band that a shifted ridge line leaves is no alarm", "[detect][m3]") {
   // Its change is what a shift of the background by up to 3 px gives, which the shift test
-  // (shift_explained_share over the region and 2 px around it) finds; every other clue passes.
-  const auto alarms = [](double shift_share_max) {
-    return method3_alarms({{"shift_share_max", shift_share_max}}, 40, raised_ridge_frame);
+  // (shift_explained_share over the region and 2 px around it) finds; every other clue passes
+  // but the lift of a sky region's land part, which is off here: the band is mostly sky, and
+  // its land part darkens, as land seen where the sky was does (with that test on, it too
+  // refuses the band).
+  const auto alarms = [](double shift_share_max, double sky_land_lift_share) {
+    return method3_alarms(
+        {{"shift_share_max", shift_share_max}, {"sky_land_lift_share", sky_land_lift_share}}, 40,
+        raised_ridge_frame);
   };
-  CHECK(alarms(0) > 10);  // the test off
-  CHECK(alarms(0.7) == 0);
+  CHECK(alarms(0, 0) > 10);  // both tests off
+  CHECK(alarms(0.7, 0) == 0);
+  CHECK(alarms(0, 0.25) == 0);
 }
 
 namespace {
