@@ -168,11 +168,12 @@ struct Method3Params {
   // the land it covers, as a land region must (lift_min_grey, with the dimmed ring, lifts_land):
   // its sky part is exempt, its land part is not (our choice; 0 = off). A cloud drifting in over
   // a near meadow is segmented with the shadow it casts below it, one region mostly in the sky
-  // whose land part darkens by 6-24 grey (seed 51's clear17, 1 km: the adaptive variant's sky
+  // whose land part darkens by 6-25 grey (seed 51's clear17, 1 km: the adaptive variant's sky
   // from the maps took a band of cloud and shadow 754 x 89 px for a plume in 48 frames, the
   // standard variant in 13). A plume rising over a skyline lightens the land its base stands
-  // in front of. A quarter: the share of a plume's base when its body has risen above the
-  // skyline, not the row or two of a crest that a plume behind a ridge blurs into its region.
+  // in front of. A quarter, not swept: over seeds 1-52 it removes 65 of the adaptive variant's
+  // false-alarm frames and 103 of the standard's, and 4 of the standard's smoke frames (seed
+  // 25's smoke00), none of the adaptive's (docs/EVALUATION.md, thirty-eighth pass).
   double sky_land_lift_share = 0.25;
   // A plume is a local change: the ring around its box (kSurroundInnerPx to kSurroundOuterPx
   // out) must change by less than this share of the region's own lift, if it changes the same
