@@ -18,6 +18,15 @@ namespace {
 
 enum Context : std::uint8_t { kLand = 0, kSky = 1, kWater = 2 };
 
+// A region's pixels by context, and the majority.
+struct ContextCounts {
+  int pixels[3] = {0, 0, 0};  // by Context
+  Context majority() const {
+    if (pixels[kWater] > pixels[kLand] && pixels[kWater] > pixels[kSky]) return kWater;
+    return pixels[kSky] > pixels[kLand] ? kSky : kLand;
+  }
+};
+
 // The ring the surround test reads (Method3Params::surround_lift_ratio_max), in pixels out from
 // a region's box: past the blur of its edge, and within a plume's width at 10 km (our choice).
 constexpr int kSurroundInnerPx = 2, kSurroundOuterPx = 8;
@@ -449,10 +458,11 @@ class Method3 final : public MethodBase {
   // Whether a region mostly in the sky lightens the land it covers, where that is at least
   // sky_land_lift_share of its pixels and lies kHazedLandMarginGrey or more below the sky part
   // in the background; otherwise the sky's exemption holds.
-  bool lifts_land_part(const Candidate& c) const {
-    if (!(p_.sky_land_lift_share > 0)) return true;
+  bool lifts_land_part(const Candidate& c, const ContextCounts& counts) const {
+    if (!(p_.sky_land_lift_share > 0) ||
+        counts.pixels[kLand] < p_.sky_land_lift_share * c.pixel_count)
+      return true;
     const cv::Mat1b land = c.mask & (context_(c.bbox) == kLand);
-    if (cv::countNonZero(land) < p_.sky_land_lift_share * c.pixel_count) return true;
     const cv::Mat1f background = background_.background()(c.bbox);
     const cv::Mat1b sky = c.mask & (context_(c.bbox) == kSky);
     if (cv::mean(background, sky)[0] - cv::mean(background, land)[0] < kHazedLandMarginGrey)
@@ -469,14 +479,13 @@ class Method3 final : public MethodBase {
            std::abs(around_grey) >= p_.surround_lift_ratio_max * std::abs(lift_grey);
   }
 
-  // Majority context of the region's pixels.
-  Context context_of(const Candidate& c) const {
-    int counts[3] = {0, 0, 0};
+  // The region's pixels by context.
+  ContextCounts context_of(const Candidate& c) const {
+    ContextCounts counts;
     for (int y = 0; y < c.mask.rows; ++y)
       for (int x = 0; x < c.mask.cols; ++x)
-        if (c.mask(y, x)) ++counts[context_(c.bbox.y + y, c.bbox.x + x)];
-    if (counts[kWater] > counts[kLand] && counts[kWater] > counts[kSky]) return kWater;
-    return counts[kSky] > counts[kLand] ? kSky : kLand;
+        if (c.mask(y, x)) ++counts.pixels[context_(c.bbox.y + y, c.bbox.x + x)];
+    return counts;
   }
 
   // Whether some column's lowest region pixel is land or has land within gap_px below it.
@@ -492,7 +501,8 @@ class Method3 final : public MethodBase {
   Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) override {
     Verdict v;
     v.stages = stage::motion;
-    const Context where = context_of(c);
+    const ContextCounts counts = context_of(c);
+    const Context where = counts.majority();
     const bool colour = colour_fraction(c, in.bgr) >= p_.colour_fraction_min;
     const double e_n = wavelet_energy(slow_luma_, c.bbox, c.mask);
     const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask);
@@ -505,7 +515,7 @@ class Method3 final : public MethodBase {
     // (Track::kept_land_risk, as the FRI rule reads it, method_base.cpp; at any risk, min_fri 0:
     // the context asks where the smoke stands, the FRI rule what burns there).
     const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
-    const bool lifts = where == kSky ? lifts_land_part(c) : lifts_land(c.bbox, lift_grey);
+    const bool lifts = where == kSky ? lifts_land_part(c, counts) : lifts_land(c.bbox, lift_grey);
     const bool context_ok =
         lifts &&
         (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
