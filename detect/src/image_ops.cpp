@@ -91,6 +91,16 @@ double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::R
   return cv::mean(now - background(roi), mask)[0];
 }
 
+double change_coherence(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
+                        const cv::Mat1b& mask, double offset_grey) {
+  cv::Mat1f change;
+  frame(roi).convertTo(change, CV_32F);
+  change -= background(roi);
+  change -= offset_grey;
+  const double mean_abs = cv::mean(cv::abs(change), mask)[0];
+  return mean_abs > 0 ? cv::mean(change, mask)[0] / mean_abs : 0.0;
+}
+
 double mean_change_around(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect box,
                           int inner_px, int outer_px) {
   const cv::Rect image(0, 0, frame.cols, frame.rows);

@@ -184,6 +184,13 @@ struct Method3Params {
   // false-alarm frames and 103 of the standard's, and 4 of the standard's smoke frames (seed
   // 25's smoke00), none of the adaptive's (docs/EVALUATION.md, thirty-eighth pass).
   double sky_land_lift_share = 0.25;
+  // Smoke lightens the land behind it as one: at the raise of an alarm on a land or water region,
+  // the mean of its change over the mean of its change's size (change_coherence; against the
+  // ring's change where that dimmed, as lifts_land reads it) must reach this (our choice; 0 =
+  // off). An edge of the scene under a change of light, a dark wood's outline as the day dims,
+  // changes as much one way as the other and its mean lift stays near 0 while its pixels change
+  // by 5-12 grey (seed 47's real-clear26).
+  double lift_coherence_min = 0.3;
   // A plume is a local change: the ring around its box (kSurroundInnerPx to kSurroundOuterPx
   // out) must change by less than this share of the region's own lift, if it changes the same
   // way (our choice; 0 = off). Haze thickening along a valley, or the light of a passing cloud,
@@ -266,6 +273,7 @@ struct Method3Params {
     t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);
     t.add("sky_land_lift_share", &sky_land_lift_share);
+    t.add("lift_coherence_min", &lift_coherence_min);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
     t.add("water_fill_min", &water_fill_min);
@@ -470,6 +478,15 @@ class Method3 final : public MethodBase {
     return lifts_land(c.bbox, mean_lift_grey(slow_luma_, background_.background(), c.bbox, land));
   }
 
+  // Whether the region's pixels change one way (lift_coherence_min).
+  bool changes_one_way(const Candidate& c) const {
+    if (!(p_.lift_coherence_min > 0)) return true;
+    const double around_grey = change_around_grey(c.bbox);
+    const double offset_grey = around_grey <= -kDimmedRingGrey ? around_grey : 0.0;
+    return change_coherence(slow_luma_, background_.background(), c.bbox, c.mask, offset_grey) >=
+           p_.lift_coherence_min;
+  }
+
   // Whether the ring around box changed the way the region did (lift_grey), by at least
   // surround_lift_ratio_max of it.
   bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
@@ -540,7 +557,8 @@ class Method3 final : public MethodBase {
     v.keep = colour && texture && context_ok && c.bbox.height >= min_height_px;
     const bool sparse_on_water = where == kWater && track.history.back().fill() < p_.water_fill_min;
     v.pass = *v.keep && dynamic && !scattered(track) && !sparse_on_water &&
-             !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c);
+             !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c) &&
+             (where == kSky || track.raised_before || changes_one_way(c));
     v.withdraw = (track.alarm_frames == 1 && stuck(track)) ||
                  (far.far_context_release > 0 && !context_ok && on_far);
     return v;

@@ -219,6 +219,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
       track.alarmed = true;
     }
     track.alarm_frames = track.alarmed ? track.alarm_frames + 1 : 0;
+    track.raised_before |= track.alarmed;
     if (!track.alarmed)
       track.kept_foot.reset();
     else

@@ -589,6 +589,23 @@ TEST_CASE("the change around a box is read on the ring between its two margins",
   CHECK(mean_change_around(frame, background, {0, 0, 80, 60}, 2, 8) == 0.0);
 }
 
+TEST_CASE("the change's coherence: smoke lightens as one, a moved edge both ways", "[detect]") {
+  const cv::Mat1f background(40, 40, 100.0f);
+  const cv::Rect box(10, 10, 20, 20);
+  const cv::Mat1b mask(box.size(), std::uint8_t(255));
+  cv::Mat1b frame(40, 40, std::uint8_t(100));
+  frame(box).setTo(112);  // every pixel 12 grey lighter
+  CHECK(change_coherence(frame, background, box, mask, 0) == Approx(1.0));
+  // The left 11 columns 12 grey lighter, the right 9 12 grey darker: a mean of 1.2 over a mean
+  // size of 12.
+  frame(cv::Rect(21, 10, 9, 20)).setTo(88);
+  CHECK(change_coherence(frame, background, box, mask, 0) == Approx(0.1));
+  // Read against a ring that dimmed by 20 grey, the same region lightens as one.
+  CHECK(change_coherence(frame, background, box, mask, -20) == Approx(1.0));
+  // Nothing changed.
+  CHECK(change_coherence(cv::Mat1b(40, 40, std::uint8_t(100)), background, box, mask, 0) == 0.0);
+}
+
 TEST_CASE("the shift test: a shifted background explains its change, a translucent lift does not",
           "[detect]") {
   // A smooth texture (periods of 19 and 25 px), its value at any real position.

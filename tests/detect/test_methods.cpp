@@ -115,9 +115,9 @@ struct AlarmCount {
 
 // A standard detector of `method`, one parameter overridden, on the test plume (from frame 10,
 // growing upwards from row kBaseRow) over the scene's background.
-AlarmCount standard_alarms(Method method, const std::string& parameter, double value,
+AlarmCount standard_alarms(Method method, const std::map<std::string, double>& overrides,
                            const PlumeScene& scene) {
-  auto d = standard_with(method, {{parameter, value}});
+  auto d = standard_with(method, overrides);
   AlarmCount n;
   for (int k = 0; k < scene.frames; ++k) {
     const int radius = 8 + std::max(k - 10, 0) / 2;
@@ -132,6 +132,11 @@ AlarmCount standard_alarms(Method method, const std::string& parameter, double v
     }
   }
   return n;
+}
+
+AlarmCount standard_alarms(Method method, const std::string& parameter, double value,
+                           const PlumeScene& scene) {
+  return standard_alarms(method, {{parameter, value}}, scene);
 }
 
 // The edge of a lasting change (left by a passing shadow): a crisp, noise-free patch that appears
@@ -391,7 +396,10 @@ TEST_CASE("Methods 1 and 3: a patch that darkens the land, as a cloud shadow doe
   const auto alarms = [&](Method method, double grey, double lift_min) {
     PlumeScene scene{bg};
     scene.grey = grey;
-    return standard_alarms(method, "lift_min", lift_min, scene).on_source;
+    std::map<std::string, double> overrides{{"lift_min", lift_min}};
+    // Method 3's coherence test refuses the darkening too (the rule off: at 0).
+    if (method == Method::m3 && lift_min < 0) overrides["lift_coherence_min"] = 0;
+    return standard_alarms(method, overrides, scene).on_source;
   };
   for (const Method method : {Method::m1, Method::m3}) {
     CAPTURE(to_string(method));
@@ -1244,6 +1252,37 @@ TEST_CASE("Method 3: a dark patch that haze lightens with the land around it is 
   // ... and a plume on land still is.
   auto d = make(Method::m3, Variant::standard);
   CHECK(run(*d, 40, 0.65).alarm_on_plume);
+}
+
+TEST_CASE("Method 3: a region that lightens the land as much as it darkens it is no alarm",
+          "[detect][m3]") {
+  // The test plume over hazy land (luma 156), in vertical stripes 4 px wide that alternate
+  // between blends towards grey `light` and grey `dark`. Towards 180 and 100 the change takes
+  // both signs and its mean stays just above 0, as along a dark wood's outline when the day dims
+  // (seed 47's real-clear26); the region grows and rises in place and passes every other clue.
+  const cv::Mat bg = hazy_background(0.3, cv::Scalar(150, 160, 150));
+  const auto alarms = [&](double light, double dark, double coherence_min) {
+    auto d = standard_with(Method::m3, {{"lift_coherence_min", coherence_min}});
+    int on_source = 0;
+    for (int k = 0; k < 40; ++k) {
+      const int radius = 8 + std::max(k - 10, 0) / 2;
+      const cv::Point centre(kSource.x, kBaseRow - radius);
+      cv::Mat frame = bg.clone();
+      if (k >= 10) {
+        const cv::Mat lighter = vigil::test::with_plume(bg, centre, radius, 0.5, light);
+        const cv::Mat darker = vigil::test::with_plume(bg, centre, radius, 0.5, dark);
+        for (int u = 0; u < kSize.width; ++u)
+          ((u / 4) % 2 ? darker : lighter).col(u).copyTo(frame.col(u));
+      }
+      for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+        on_source += r.alarm && r.bbox.contains(kSource);
+    }
+    return on_source;
+  };
+  CHECK(alarms(180, 100, 0) > 0);  // the rule off: the mixed change passes as a lightening
+  CHECK(alarms(180, 100, 0.3) == 0);
+  // A plume that lightens every stripe, some by less, is one.
+  CHECK(alarms(180, 170, 0.3) > 0);
 }
 
 namespace {

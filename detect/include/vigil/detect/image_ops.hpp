@@ -57,6 +57,13 @@ int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask);
 double mean_lift_grey(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
                       const cv::Mat1b& mask);
 
+// How consistently the pixels of mask (roi-sized) in roi change one way: the mean of
+// d = frame - background - offset_grey over the mean of |d|, in [-1, 1]: 1 where every pixel
+// lightens, -1 where every one darkens, near 0 where as much lightens as darkens (an edge that
+// moved, a texture that changed); 0 where nothing changed.
+double change_coherence(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect roi,
+                        const cv::Mat1b& mask, double offset_grey);
+
 // The mean of frame - background over the ring between box grown by inner_px and by outer_px,
 // clipped to the image, grey levels (0 when the ring is empty).
 double mean_change_around(const cv::Mat1b& frame, const cv::Mat1f& background, cv::Rect box,

@@ -43,6 +43,7 @@ struct Track {
   // Frames in which the raised alarm has stood, this one excluded: 1 on the frame after it was
   // raised, 0 while there is none.
   int alarm_frames = 0;
+  bool raised_before = false;       // whether its alarm has stood in a frame before this one
   std::deque<Observation> history;  // oldest first, at most kHistory
   // The largest conservative area its regions have measured so far, m^2 (the min-area rule,
   // AdaptationParams::min_area_of_track).
