@@ -133,6 +133,27 @@ ColumnRuns crest_near_side(const SceneMaps& maps, cv::Size frame_size, int reach
   return column_runs(near_side);
 }
 
+// ParameterMaps::sway_band from the blur's radii: at the edges where the pixel above a blurred
+// one is sky or ground more than distance_ratio times as far (a skyline or a crest, not the
+// distance along a slope at which the blur starts).
+ColumnRuns sway_band(const SceneMaps& maps, const cv::Mat1b& blur_radius_px,
+                     double distance_ratio) {
+  cv::Mat1b band(blur_radius_px.size(), std::uint8_t(0));
+  for (int v = 1; v < band.rows; ++v)
+    for (int u = 0; u < band.cols; ++u) {
+      const int r = blur_radius_px(v, u);
+      if (r == 0 || blur_radius_px(v - 1, u) != 0) continue;
+      if (has_ground(maps.pixel_class(v - 1, u)) &&
+          !(maps.distance_m(v - 1, u) > distance_ratio * maps.distance_m(v, u)))
+        continue;
+      const int span_px = 2 * r + 1;
+      band(cv::Range(std::max(v - span_px, 0), std::min(v + span_px, band.rows)),
+           cv::Range(u, u + 1))
+          .setTo(255);
+    }
+  return column_runs(band);
+}
+
 }  // namespace
 
 void validate_maps(const SceneMaps& maps, cv::Size frame_size) {
@@ -236,6 +257,8 @@ ParameterMaps build_parameter_maps(const SceneMaps& maps, cv::Size frame_size,
       }
     }
   out.blur_active = blur && cv::countNonZero(out.blur_radius_px) > 0;
+  if (out.blur_active)
+    out.sway_band = sway_band(maps, out.blur_radius_px, params.edge_distance_ratio);
   if (switches.motion_threshold) out.far_ground = column_runs(far_ground);
   if (!time_scale.empty()) out.background_time_scale = value_runs(time_scale, 1.0f);
   if (switches.min_area)

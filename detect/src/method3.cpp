@@ -191,6 +191,15 @@ struct Method3Params {
   // changes as much one way as the other and its mean lift stays near 0 while its pixels change
   // by 5-12 grey (seed 47's real-clear26).
   double lift_coherence_min = 0.3;
+  // Near vegetation sways: where it stands on a skyline or a crest in front of far ground, its
+  // silhouette sways over the far pixels above it, which the blur (A.5.2) leaves as they are, and
+  // moves up and down where the crest slopes: a band of change 3-5 px tall along the crest that
+  // grows, lightens and passes every other clue (seed 59's clear22: a hill 250 m away in front
+  // of land 5.8 km away, 106 false-alarm frames in both variants). An alarm is not raised on a
+  // region with this share of its pixels or more in the sway's reach (ParameterMaps::sway_band:
+  // the adaptive variant with the blur; our choice, 0 = off). A plume rising from behind the
+  // crest raises it once it stands above the band.
+  double sway_band_share = 0.5;
   // A plume is a local change: the ring around its box (kSurroundInnerPx to kSurroundOuterPx
   // out) must change by less than this share of the region's own lift, if it changes the same
   // way (our choice; 0 = off). Haze thickening along a valley, or the light of a passing cloud,
@@ -274,6 +283,7 @@ struct Method3Params {
     t.add("lift_min", &lift_min_grey);
     t.add("sky_land_lift_share", &sky_land_lift_share);
     t.add("lift_coherence_min", &lift_coherence_min);
+    t.add("sway_band_share", &sway_band_share);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
     t.add("water_fill_min", &water_fill_min);
@@ -487,6 +497,17 @@ class Method3 final : public MethodBase {
            p_.lift_coherence_min;
   }
 
+  // Whether sway_band_share of the region's pixels or more lie in the sway band.
+  bool in_sway_band(const Candidate& c) const {
+    const ColumnRuns& band = parameter_maps().sway_band;
+    if (!(p_.sway_band_share > 0) || band.empty()) return false;
+    int inside = 0;
+    for (int y = 0; y < c.mask.rows; ++y)
+      for (int x = 0; x < c.mask.cols; ++x)
+        inside += c.mask(y, x) && in_runs(band, {c.bbox.x + x, c.bbox.y + y});
+    return inside >= p_.sway_band_share * c.pixel_count;
+  }
+
   // Whether the ring around box changed the way the region did (lift_grey), by at least
   // surround_lift_ratio_max of it.
   bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
@@ -558,7 +579,7 @@ class Method3 final : public MethodBase {
     const bool sparse_on_water = where == kWater && track.history.back().fill() < p_.water_fill_min;
     v.pass = *v.keep && dynamic && !scattered(track) && !sparse_on_water &&
              !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c) &&
-             (where == kSky || track.raised_before || changes_one_way(c));
+             (where == kSky || track.raised_before || changes_one_way(c)) && !in_sway_band(c);
     v.withdraw = (track.alarm_frames == 1 && stuck(track)) ||
                  (far.far_context_release > 0 && !context_ok && on_far);
     return v;

@@ -91,6 +91,37 @@ TEST_CASE("the motion adaptation marks the far ground where the thin-change box 
   CHECK(build_parameter_maps(maps, size, AdaptationSwitches::none(), {}, true).far_ground.empty());
 }
 
+TEST_CASE("the sway band lies along a near crest or skyline, not where the blur starts on a slope",
+          "[detect]") {
+  // Columns 0-9: land 5 km away above row 20, a hill 100 m away from it down; 10-19: sky above
+  // the same hill; 20-29: one slope, 1000 m at row 0 to 50 m at row 39, 8 % nearer a row. With
+  // f = 1000 px a sway of 0.5 m spans 5 px at 100 m (blur radius 2), less than 1 px at 5 km, and
+  // the blur starts on the slope at 200 m.
+  const cv::Size size(30, 40);
+  auto maps = flat_maps(size, 1.0);
+  maps.focal_length_px = 1000;
+  for (int v = 0; v < size.height; ++v)
+    for (int u = 0; u < size.width; ++u)
+      maps.distance_m(v, u) =
+          u >= 20 ? float(1000 * std::pow(0.05, v / 39.0)) : v >= 20 ? 100.0f : 5000.0f;
+  maps.pixel_class(cv::Rect(10, 0, 10, 20)).setTo(pixel_class::sky);
+  maps.distance_m(cv::Rect(10, 0, 10, 20)).setTo(std::numeric_limits<float>::quiet_NaN());
+  const ParameterMaps p = build_parameter_maps(maps, size, {}, {}, true);
+  REQUIRE(p.blur_radius_px(25, 5) == 2);
+  REQUIRE(p.sway_band.size() == std::size_t(size.height));
+  for (int v = 0; v < size.height; ++v) {
+    CAPTURE(v);
+    const bool in_band = v >= 15 && v < 25;  // the sway's 5 px on each side of the edge
+    CHECK(in_runs(p.sway_band, {5, v}) == in_band);
+    CHECK(in_runs(p.sway_band, {15, v}) == in_band);
+    CHECK_FALSE(in_runs(p.sway_band, {25, v}));
+  }
+  AdaptationSwitches no_blur;
+  no_blur.blur = false;
+  CHECK(build_parameter_maps(maps, size, no_blur, {}, true).sway_band.empty());
+  CHECK(build_parameter_maps(maps, size, {}, {}, false).sway_band.empty());  // Method 2
+}
+
 TEST_CASE("the motion adaptation slows the background in proportion to the distance", "[detect]") {
   const cv::Size size(100, 20);
   auto maps = flat_maps(size, 1.0);  // 1 km at the left, 10 km at the right

@@ -1413,6 +1413,57 @@ TEST_CASE("Method 3 adaptive: a sparse band of sparkles on a lake raises no alar
   CHECK(run(*d, 40, 0.65).alarm_on_plume);
 }
 
+namespace {
+
+// Maps of a hill 60 m away from row kBaseRow down, in front of land 5 km away, seen with
+// f = 1423 px: a sway of 0.5 m spans 12 px on the hill (the blur's 9 at most), and the sway band
+// (ParameterMaps::sway_band) covers rows 151-168.
+SceneMaps near_crest_maps() {
+  SceneMaps maps = flat_maps(kSize, 2.0);
+  maps.focal_length_px = 1423;
+  maps.distance_m.rowRange(0, kBaseRow).setTo(5000.0f);
+  maps.distance_m.rowRange(kBaseRow, kSize.height).setTo(60.0f);
+  return maps;
+}
+
+// Grey-green far land above the crest, a dark hill below, and from frame 10 a strip of the land
+// just above the crest that lightens (towards grey 210) and widens by 3 px a second, its top
+// rising a row every 4 s from 2 to 6 rows above the crest: a band of change along the crest, as
+// the hill's swaying silhouette leaves behind (seed 59's clear22).
+cv::Mat crest_band_frame(int k) {
+  cv::Mat frame(kSize, CV_8UC3, cv::Scalar(140, 150, 145));
+  frame.rowRange(kBaseRow, kSize.height).setTo(cv::Scalar(60, 100, 70));
+  if (k >= 10) {
+    const int height = std::min(2 + (k - 10) / 4, 6), width = std::min(20 + 3 * (k - 10), 200);
+    cv::Mat strip = frame(cv::Rect(160 - width / 2, kBaseRow - height, width, height));
+    cv::addWeighted(strip, 0.5, cv::Mat(strip.size(), CV_8UC3, cv::Scalar::all(210)), 0.5, 0,
+                    strip);
+  }
+  return vigil::test::with_noise(frame, k);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Method 3 adaptive: a band of change along a crest where near vegetation sways is no "
+    "alarm",
+    "[detect][m3]") {
+  const SceneMaps maps = near_crest_maps();
+  const auto alarms = [&](double sway_band_share) {
+    auto d = make(Method::m3, Variant::adaptive, maps, {}, {{"sway_band_share", sway_band_share}});
+    int n = 0;
+    for (int k = 0; k < 40; ++k)
+      for (const auto& r : d->process(crest_band_frame(k), k).regions)
+        n += r.alarm;
+    return n;
+  };
+  CHECK(alarms(0) > 10);  // the rule off: the band passes every other clue
+  CHECK(alarms(0.5) == 0);
+  // A plume rising from behind the crest raises the alarm once it stands above the band.
+  auto d = make(Method::m3, Variant::adaptive, maps);
+  CHECK(run(*d, 40, 0.65).alarm_on_plume);
+}
+
 TEST_CASE("Method 3 adaptive: on far ground the growth test reads a shorter span",
           "[detect][adaptive]") {
   // A plume growing from frame 10 on, without the young path (young_span_s 0), so that the

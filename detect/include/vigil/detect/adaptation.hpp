@@ -47,6 +47,13 @@ struct ParameterMaps {
   // crest, behind it: its conservative area is read at the ground behind (measure_region). Empty
   // when the min-area adaptation is off.
   ColumnRuns crest_near_side;
+  // Where near vegetation's sway reaches across a skyline or a crest in front of far ground: in
+  // each column, below a pixel the blur leaves as it is (far ground, water, sky) and above one it
+  // blurs by r (near ground), the L = 2r + 1 rows on each side of that edge, L the span of the
+  // sway in pixels (AdaptationParams::blur_sway_amplitude_m). The far pixels there are not
+  // blurred, and the near silhouette swaying over them moves up and down where it slopes.
+  // Empty when the blur is off.
+  ColumnRuns sway_band;
 };
 
 // The step of ParameterMaps::background_time_scale: 0.05 of the base's time constant, 1 frame
