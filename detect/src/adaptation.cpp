@@ -146,9 +146,8 @@ ColumnRuns sway_band(const SceneMaps& maps, const cv::Mat1b& blur_radius_px,
       if (has_ground(maps.pixel_class(v - 1, u)) &&
           !(maps.distance_m(v - 1, u) > distance_ratio * maps.distance_m(v, u)))
         continue;
-      const int span_px = 2 * r + 1;
-      band(cv::Range(std::max(v - span_px, 0), std::min(v + span_px, band.rows)),
-           cv::Range(u, u + 1))
+      // The sway's reach: r px either way (a span of L = 2r + 1).
+      band(cv::Range(std::max(v - r, 0), std::min(v + r + 1, band.rows)), cv::Range(u, u + 1))
           .setTo(255);
     }
   return column_runs(band);

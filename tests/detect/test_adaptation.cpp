@@ -102,8 +102,9 @@ TEST_CASE("the sway band lies along a near crest or skyline, not where the blur 
   maps.focal_length_px = 1000;
   for (int v = 0; v < size.height; ++v)
     for (int u = 0; u < size.width; ++u)
-      maps.distance_m(v, u) =
-          u >= 20 ? float(1000 * std::pow(0.05, v / 39.0)) : v >= 20 ? 100.0f : 5000.0f;
+      maps.distance_m(v, u) = u >= 20   ? float(1000 * std::pow(0.05, v / 39.0))
+                              : v >= 20 ? 100.0f
+                                        : 5000.0f;
   maps.pixel_class(cv::Rect(10, 0, 10, 20)).setTo(pixel_class::sky);
   maps.distance_m(cv::Rect(10, 0, 10, 20)).setTo(std::numeric_limits<float>::quiet_NaN());
   const ParameterMaps p = build_parameter_maps(maps, size, {}, {}, true);
@@ -111,7 +112,7 @@ TEST_CASE("the sway band lies along a near crest or skyline, not where the blur 
   REQUIRE(p.sway_band.size() == std::size_t(size.height));
   for (int v = 0; v < size.height; ++v) {
     CAPTURE(v);
-    const bool in_band = v >= 15 && v < 25;  // the sway's 5 px on each side of the edge
+    const bool in_band = v >= 18 && v <= 22;  // within the sway's 2 px of the edge, row 20
     CHECK(in_runs(p.sway_band, {5, v}) == in_band);
     CHECK(in_runs(p.sway_band, {15, v}) == in_band);
     CHECK_FALSE(in_runs(p.sway_band, {25, v}));

@@ -1417,7 +1417,7 @@ namespace {
 
 // Maps of a hill 60 m away from row kBaseRow down, in front of land 5 km away, seen with
 // f = 1423 px: a sway of 0.5 m spans 12 px on the hill (the blur's 9 at most), and the sway band
-// (ParameterMaps::sway_band) covers rows 151-168.
+// (ParameterMaps::sway_band) covers rows 156-164, 4 either side of the crest.
 SceneMaps near_crest_maps() {
   SceneMaps maps = flat_maps(kSize, 2.0);
   maps.focal_length_px = 1423;

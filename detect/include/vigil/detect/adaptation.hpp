@@ -48,11 +48,12 @@ struct ParameterMaps {
   // when the min-area adaptation is off.
   ColumnRuns crest_near_side;
   // Where near vegetation's sway reaches across a skyline or a crest in front of far ground: in
-  // each column, below a pixel the blur leaves as it is (far ground, water, sky) and above one it
-  // blurs by r (near ground), the L = 2r + 1 rows on each side of that edge, L the span of the
-  // sway in pixels (AdaptationParams::blur_sway_amplitude_m). The far pixels there are not
-  // blurred, and the near silhouette swaying over them moves up and down where it slopes.
-  // Empty when the blur is off.
+  // each column, where a pixel the blur leaves as it is (sky, or ground more than
+  // AdaptationParams::edge_distance_ratio times as far) lies above one it blurs by r (near
+  // ground), the rows within r of that edge, on either side: the sway spans L = 2r + 1 px
+  // (AdaptationParams::blur_sway_amplitude_m), r either way, and where the crest slopes its
+  // silhouette moves up and down by as much over the far pixels, which are not blurred. Empty
+  // when the blur is off.
   ColumnRuns sway_band;
 };
 
