@@ -184,21 +184,29 @@ struct Method3Params {
   // false-alarm frames and 103 of the standard's, and 4 of the standard's smoke frames (seed
   // 25's smoke00), none of the adaptive's (docs/EVALUATION.md, thirty-eighth pass).
   double sky_land_lift_share = 0.25;
-  // Smoke lightens the land behind it as one: at the raise of an alarm on a land or water region,
-  // the mean of its change over the mean of its change's size (change_coherence; against the
-  // ring's change where that dimmed, as lifts_land reads it) must reach this (our choice; 0 =
-  // off). An edge of the scene under a change of light, a dark wood's outline as the day dims,
-  // changes as much one way as the other and its mean lift stays near 0 while its pixels change
-  // by 5-12 grey (seed 47's real-clear26).
+  // Smoke lightens the land behind it as one: at the first raise of a track's alarm
+  // (Track::raised_before) on a land or water region, the mean of its change over the mean of its
+  // change's size (change_coherence; against the ring's change where that dimmed, as lifts_land
+  // reads it) must reach this (our choice; 0 = off). An edge of the scene under a change of
+  // light, a dark wood's outline as the day dims, changes as much one way as the other and its
+  // mean lift stays near 0 while its pixels change by 5-12 grey (seed 47's real-clear26). Not
+  // swept: at the first raises of 10 seeds plumes on land read 0.34-1.0, the wood's edges
+  // 0.06-0.57; over seeds 1-60 it removes 98 of the adaptive variant's false-alarm frames and 48
+  // of the standard's, for 5 and 70 smoke frames (docs/EVALUATION.md, thirty-ninth pass). A
+  // raised plume's re-raise is not asked: the background has learnt part of its body, and where
+  // the smoke has left, the land darkens (seed 46's smoke07: 0.04).
   double lift_coherence_min = 0.3;
   // Near vegetation sways: where it stands on a skyline or a crest in front of far ground, its
   // silhouette sways over the far pixels above it, which the blur (A.5.2) leaves as they are, and
   // moves up and down where the crest slopes: a band of change 3-5 px tall along the crest that
   // grows, lightens and passes every other clue (seed 59's clear22: a hill 250 m away in front
   // of land 5.8 km away, 106 false-alarm frames in both variants). An alarm is not raised on a
-  // region with this share of its pixels or more in the sway's reach (ParameterMaps::sway_band:
-  // the adaptive variant with the blur; our choice, 0 = off). A plume rising from behind the
-  // crest raises it once it stands above the band.
+  // region with this share of its pixels or more within the sway's reach of the crest
+  // (ParameterMaps::sway_band: the adaptive variant with the blur; our choice, 0 = off). Not
+  // swept: at the first raises of 6 seeds, 26 of 40 false alarms lay half or more in the band
+  // (reaching the sway's whole span above the crest), 1 of 126 plumes; over seeds 1-60 it
+  // removes 149 false-alarm frames, not a smoke frame. A plume rising from behind the crest
+  // raises its alarm once it stands above the band.
   double sway_band_share = 0.5;
   // A plume is a local change: the ring around its box (kSurroundInnerPx to kSurroundOuterPx
   // out) must change by less than this share of the region's own lift, if it changes the same
