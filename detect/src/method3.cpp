@@ -189,7 +189,7 @@ struct Method3Params {
   // change's size (change_coherence; against the ring's change where that dimmed, as lifts_land
   // reads it) must reach this (our choice; 0 = off). An edge of the scene under a change of
   // light, a dark wood's outline as the day dims, changes as much one way as the other and its
-  // mean lift stays near 0 while its pixels change by 5-12 grey (seed 47's real-clear26). Not
+  // mean lift stays near 0 while its pixels change by 8-13 grey (seed 47's real-clear26). Not
   // swept: at the first raises of 10 seeds plumes on land read 0.34-1.0, the wood's edges
   // 0.06-0.57; over seeds 1-60 it removes 98 of the adaptive variant's false-alarm frames and 48
   // of the standard's, for 5 and 70 smoke frames (docs/EVALUATION.md, thirty-ninth pass). A
