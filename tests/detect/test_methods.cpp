@@ -84,6 +84,18 @@ int method3_alarms(const std::map<std::string, double>& overrides, int frames,
   return alarms;
 }
 
+// Alarm regions of Method 3 adaptive on `maps`, one parameter overridden, summed over 40 frames
+// of a scene (frame_at(k) is frame k, at k seconds).
+int method3_adaptive_alarms(const SceneMaps& maps, const std::string& parameter, double value,
+                            cv::Mat (*frame_at)(int)) {
+  auto d = make(Method::m3, Variant::adaptive, maps, {}, {{parameter, value}});
+  int alarms = 0;
+  for (int k = 0; k < 40; ++k)
+    for (const auto& r : d->process(frame_at(k), k).regions)
+      alarms += r.alarm;
+  return alarms;
+}
+
 // Maps of a lake shore: risk-free water above row kBaseRow, land from it down.
 SceneMaps shore_maps() {
   auto shore = flat_maps(kSize, 2.0);
@@ -1397,12 +1409,7 @@ TEST_CASE("Method 3 adaptive: a sparse band of sparkles on a lake raises no alar
           "[detect][m3]") {
   const SceneMaps shore = shore_maps();
   const auto alarms = [&](double water_fill_min) {
-    auto d = make(Method::m3, Variant::adaptive, shore, {}, {{"water_fill_min", water_fill_min}});
-    int n = 0;
-    for (int k = 0; k < 40; ++k)
-      for (const auto& r : d->process(sparse_band_frame(k), k).regions)
-        n += r.alarm;
-    return n;
+    return method3_adaptive_alarms(shore, "water_fill_min", water_fill_min, sparse_band_frame);
   };
   // The band stands on the shore, grows and rises in place and passes every other clue ...
   CHECK(alarms(0) > 10);  // the rule off
@@ -1450,12 +1457,7 @@ TEST_CASE(
     "[detect][m3]") {
   const SceneMaps maps = near_crest_maps();
   const auto alarms = [&](double sway_band_share) {
-    auto d = make(Method::m3, Variant::adaptive, maps, {}, {{"sway_band_share", sway_band_share}});
-    int n = 0;
-    for (int k = 0; k < 40; ++k)
-      for (const auto& r : d->process(crest_band_frame(k), k).regions)
-        n += r.alarm;
-    return n;
+    return method3_adaptive_alarms(maps, "sway_band_share", sway_band_share, crest_band_frame);
   };
   CHECK(alarms(0) > 10);  // the rule off: the band passes every other clue
   CHECK(alarms(0.5) == 0);
