@@ -496,10 +496,10 @@ class Method3 final : public MethodBase {
     return lifts_land(c.bbox, mean_lift_grey(slow_luma_, background_.background(), c.bbox, land));
   }
 
-  // Whether the region's pixels change one way (lift_coherence_min).
-  bool changes_one_way(const Candidate& c) const {
+  // Whether the region's pixels change one way (lift_coherence_min), read against the ring's
+  // change around_grey where that dimmed.
+  bool changes_one_way(const Candidate& c, double around_grey) const {
     if (!(p_.lift_coherence_min > 0)) return true;
-    const double around_grey = change_around_grey(c.bbox);
     const double offset_grey = around_grey <= -kDimmedRingGrey ? around_grey : 0.0;
     return change_coherence(slow_luma_, background_.background(), c.bbox, c.mask, offset_grey) >=
            p_.lift_coherence_min;
@@ -516,13 +516,21 @@ class Method3 final : public MethodBase {
     return inside >= p_.sway_band_share * c.pixel_count;
   }
 
-  // Whether the ring around box changed the way the region did (lift_grey), by at least
-  // surround_lift_ratio_max of it.
-  bool changes_with_surroundings(const cv::Rect& box, double lift_grey) const {
+  // Whether the ring around the region, whose change is around_grey, changed the way the region
+  // did (lift_grey), by at least surround_lift_ratio_max of it.
+  bool changes_with_surroundings(double lift_grey, double around_grey) const {
     if (p_.surround_lift_ratio_max <= 0) return false;
-    const double around_grey = change_around_grey(box);
     return lift_grey * around_grey > 0 &&
            std::abs(around_grey) >= p_.surround_lift_ratio_max * std::abs(lift_grey);
+  }
+
+  // The tests that gate the raising of an alarm on a region that passes every clue and the
+  // dynamics, the ring around it read once for them.
+  bool may_raise(const Candidate& c, const Track& track, Context where, double lift_grey) const {
+    const double around_grey = change_around_grey(c.bbox);
+    return !changes_with_surroundings(lift_grey, around_grey) && !shifted_background(c) &&
+           (where == kSky || track.raised_before || changes_one_way(c, around_grey)) &&
+           !in_sway_band(c);
   }
 
   // The region's pixels by context.
@@ -586,8 +594,7 @@ class Method3 final : public MethodBase {
     v.keep = colour && texture && context_ok && c.bbox.height >= min_height_px;
     const bool sparse_on_water = where == kWater && track.history.back().fill() < p_.water_fill_min;
     v.pass = *v.keep && dynamic && !scattered(track) && !sparse_on_water &&
-             !changes_with_surroundings(c.bbox, lift_grey) && !shifted_background(c) &&
-             (where == kSky || track.raised_before || changes_one_way(c)) && !in_sway_band(c);
+             may_raise(c, track, where, lift_grey);
     v.withdraw = (track.alarm_frames == 1 && stuck(track)) ||
                  (far.far_context_release > 0 && !context_ok && on_far);
     return v;
