@@ -413,10 +413,12 @@ bool passes_fri(const Region& region, const AdaptationParams& params) {
 }
 
 double longest_still_s(double distance_m, double focal_length_px, double cell_px,
-                       const AdaptationParams& params) {
-  if (!(focal_length_px > 0 && distance_m > 0 && params.smoke_speed_min_m_s > 0)) return INFINITY;
+                       double outline_cells, const AdaptationParams& params) {
+  if (!(focal_length_px > 0 && distance_m > 0 && params.smoke_speed_min_m_s > 0 &&
+        outline_cells > 0))
+    return INFINITY;
   const double cell_m = cell_px * distance_m / focal_length_px;
-  return params.still_outline_cells * cell_m / params.smoke_speed_min_m_s;
+  return outline_cells * cell_m / params.smoke_speed_min_m_s;
 }
 
 }  // namespace vigil::detect

@@ -48,6 +48,13 @@ struct Method1Params {
   // unchanged pooled over four seeds, fa 0.241 -> 0.196 standard, 0.068 -> 0.031 adaptive).
   double lift_min_grey = 0;
   double confirm_frames = 6;
+  // With the growth rule (adaptive variant), the cells of its lower side, in place of
+  // AdaptationParams::still_outline_cells: 0, no release (our choice, fortieth pass). Method 1's
+  // foreground of a lasting plume is its base, where the smoke leaves a fixed source, and the
+  // base holds its outline for as long as the plume lasts (seed 6's smoke08, 4.6 km: 5 px for 90
+  // frames): at 8 cells seeds 5-8 lose 55 smoke frames, at 16 cells 6, with no false-alarm frame
+  // gained on either set (docs/EVALUATION.md).
+  double still_outline_cells = 0;
 
   ParamTable table() {
     ParamTable t;
@@ -63,6 +70,7 @@ struct Method1Params {
     t.add("lift_min", &lift_min_grey);
     t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
+    t.add("still_outline_cells", &still_outline_cells);
     return t;
   }
 };
@@ -157,6 +165,7 @@ class Method1 final : public MethodBase {
 
   int confirm_frames() const override { return int(p_.confirm_frames); }
   bool needs_chroma() const override { return true; }
+  double still_outline_cells() const override { return p_.still_outline_cells; }
 
   Method1Params p_;
   CollinsBackground background_;

@@ -199,8 +199,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // held still for longer than smoke can is a patch of lasting change; the alarm goes.
     const bool held_still =
         on.growth && track.alarmed && measured &&
-        track.still_run().span_s >=
-            longest_still_s(r.distance_median_m, maps_.focal_length_px, cell_px_, params);
+        track.still_run().span_s >= longest_still_s(r.distance_median_m, maps_.focal_length_px,
+                                                    cell_px_, still_outline_cells(), params);
     // The FRI rule on a raised alarm whose region lies wholly on risk-free water (our choice):
     // smoke seen against a lake is either rising from the shore, and then its region reaches the
     // land, or drifted there from a fire whose own region carries the alarm; what stays is

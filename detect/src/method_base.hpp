@@ -74,6 +74,9 @@ class MethodBase : public Detector {
   // Which planes the method reads (FrameInput leaves the others empty).
   virtual bool needs_luma() const { return true; }
   virtual bool needs_chroma() const { return false; }
+  // How many of its cells smoke moves a region's outline by before the growth rule's lower side
+  // releases a raised alarm held that still (AdaptationParams::still_outline_cells).
+  virtual double still_outline_cells() const { return adaptation_params().still_outline_cells; }
 
   // The connected components of a method's foreground (candidates_of) of at least min_pixels
   // pixels; in the adaptive variant with the min-area rule also smaller ones, down to

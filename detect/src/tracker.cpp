@@ -13,20 +13,14 @@ const Observation* Track::before(double t_s, double window_s) const {
 }
 
 void Track::record(const Observation& o) {
+  if (history.empty() || !history.back().same_outline(o)) {
+    still_.observations = 0;
+    still_since_t_s_ = o.t_s;
+  }
+  ++still_.observations;
+  still_.span_s = o.t_s - still_since_t_s_;
   history.push_back(o);
   if (history.size() > kHistory) history.pop_front();
-}
-
-Track::StillRun Track::still_run() const {
-  StillRun run;
-  if (history.empty()) return run;
-  const Observation& now = history.back();
-  for (auto it = history.rbegin(); it != history.rend(); ++it) {
-    if (!it->same_outline(now)) break;
-    ++run.observations;
-    run.span_s = now.t_s - it->t_s;
-  }
-  return run;
 }
 
 bool Track::returned(std::size_t window) const {

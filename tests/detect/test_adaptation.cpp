@@ -244,13 +244,15 @@ TEST_CASE("how long smoke can hold still grows with its distance and the method'
           "[detect]") {
   const AdaptationParams params;  // 8 cells at 0.5 m/s
   // 4.6 km through a 1423-px lens: a pixel is 3.2 m, eight of them take smoke 51.5 s.
-  CHECK(longest_still_s(4578, 1423, 1, params) == Approx(8 * 4578.0 / 1423 / 0.5));
-  CHECK(longest_still_s(4578, 1423, 1, params) == Approx(51.47).epsilon(0.001));
-  CHECK(longest_still_s(12000, 1423, 1, params) == Approx(134.9).epsilon(0.001));
-  CHECK(longest_still_s(4578, 1423, 4, params) == Approx(4 * 51.47).epsilon(0.001));  // bins
+  CHECK(longest_still_s(4578, 1423, 1, 8, params) == Approx(8 * 4578.0 / 1423 / 0.5));
+  CHECK(longest_still_s(4578, 1423, 1, 8, params) == Approx(51.47).epsilon(0.001));
+  CHECK(longest_still_s(12000, 1423, 1, 8, params) == Approx(134.9).epsilon(0.001));
+  CHECK(longest_still_s(4578, 1423, 4, 8, params) == Approx(4 * 51.47).epsilon(0.001));  // bins
+  CHECK(longest_still_s(12000, 1423, 1, 2, params) == Approx(134.9 / 4).epsilon(0.001));
   // Without a focal length (or a distance) the rule cannot say, and never releases.
-  CHECK(std::isinf(longest_still_s(4578, 0, 1, params)));
-  CHECK(std::isinf(longest_still_s(0, 1423, 1, params)));
+  CHECK(std::isinf(longest_still_s(4578, 0, 1, 8, params)));
+  CHECK(std::isinf(longest_still_s(0, 1423, 1, 8, params)));
+  CHECK(std::isinf(longest_still_s(4578, 1423, 1, 0, params)));  // 0 cells: no release
 }
 
 TEST_CASE("an exposure step over the whole frame is not motion, the same step in a part is",

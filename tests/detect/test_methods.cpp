@@ -503,34 +503,46 @@ TEST_CASE("Method 3: a patch that flips between two outlines loses its alarm at 
 
 TEST_CASE("adaptive variants: a region that holds still longer than smoke can loses its alarm",
           "[detect][adaptive]") {
-  // The patch above, 1 km away through a 1000-px lens (1 m per pixel): smoke at 0.5 m/s moves
-  // its outline by 8 px within 16 s. With the frozen-region rule off, the dynamics raise the
-  // alarm once the patch has grown; then it holds still to the pixel from frame 16 on, and is
-  // released from frame 32 on. (Without the thin-change test, whose pixels at the crisp patch's
-  // rim come and go for a few frames more and so delay the release.)
-  const auto late_alarms = [](double focal_length_px) {
-    auto maps = flat_maps(kSize, 2.0, 0.6, 1000, 1000);
+  // The patch above, distance_m away through a 1000-px lens (distance_m / 1000 m per pixel): smoke
+  // at 0.5 m/s moves its outline by `cells` px within cells x distance_m / 1000 / 0.5 s. With the
+  // frozen-region rule off, the dynamics raise the alarm once the patch has grown; then it holds
+  // still to the pixel from frame 16 on. (Without the thin-change test, whose pixels at the crisp
+  // patch's rim come and go for a few frames more and so delay the release.) Returns the alarm
+  // frames from frame `from` on, of `frames`.
+  const auto alarms_from = [](double focal_length_px, double distance_m, double cells, int from,
+                              int frames) {
+    auto maps = flat_maps(kSize, std::pow(distance_m / 1000, 2), 0.6, distance_m, distance_m);
     maps.focal_length_px = focal_length_px;
     DetectorConfig c;
     c.method = Method::m3;
     c.variant = Variant::adaptive;
     c.overrides["frozen_steps"] = 0;
     c.overrides["thin_width_px"] = 0;
+    c.overrides["still_outline_cells"] = cells;
     auto d = make_detector(c, maps);
     const cv::Mat bg = vigil::test::textured_background(kSize);
     int first_alarm = -1, late = 0;
-    for (int k = 0; k < 60; ++k) {
+    for (int k = 0; k < frames; ++k) {
       const cv::Mat frame = still_patch_frame(bg, k);
       for (const auto& r : d->process(frame, k).regions) {
         if (r.alarm && first_alarm < 0) first_alarm = k;
-        late += r.alarm && k >= 34;
+        late += r.alarm && k >= from;
       }
     }
     CHECK(first_alarm >= 10);
     return late;
   };
-  CHECK(late_alarms(1000) == 0);
-  CHECK(late_alarms(0) >= 20);  // without a focal length the rule cannot judge: the alarm stays
+  // 1 km, 8 px: released 16 s after it froze, from frame 32 on.
+  CHECK(alarms_from(1000, 1000, 8, 34, 60) == 0);
+  CHECK(alarms_from(0, 1000, 8, 34, 60) >= 20);  // without a focal length the rule cannot judge
+  // 2.5 km, 8 px: 40 s, longer than the observations a track keeps (Track::kHistory): the alarm
+  // stands until frame 56, then goes (without a focal length it stands until frame 65, when the
+  // background has learnt the crisp patch and its clues fail).
+  CHECK(alarms_from(1000, 2500, 8, 34, 56) == 22);
+  CHECK(alarms_from(1000, 2500, 8, 56, 66) == 0);
+  CHECK(alarms_from(0, 2500, 8, 56, 66) >= 8);
+  // Method 3's own 2 px (Method3Params::still_outline_cells): 10 s at 2.5 km.
+  CHECK(alarms_from(1000, 2500, 2, 28, 60) == 0);
 }
 
 TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect][m3]") {

@@ -91,6 +91,13 @@ TEST_CASE("a track knows for how long its region has kept its box and pixel coun
   track.record({15.0, 11, 9.3, 434, box});          // one pixel more: it moves again
   CHECK(track.still_run().observations == 1);
   CHECK(track.still_run().span_s == 0);
+  // A run longer than the history it keeps: a far patch of lasting change holds still for minutes.
+  const int longest = int(Track::kHistory) * 3;
+  for (int t = 16; t < 15 + longest; ++t)
+    track.record({double(t), 11, 9.3, 434, box});
+  CHECK(track.history.size() == Track::kHistory);
+  CHECK(track.still_run().observations == longest);
+  CHECK(track.still_run().span_s == Approx(longest - 1.0));
 }
 
 TEST_CASE("a track knows when its region comes back to an outline it had just left", "[detect]") {

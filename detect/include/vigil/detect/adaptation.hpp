@@ -123,9 +123,11 @@ AreaPair comparable_areas(int pixels_now, double coverage_now_m2, int pixels_bef
 bool passes_min_area(const Region& region, double largest_area_m2 = 0);
 bool passes_growth(double area_now_m2, double area_before_m2, double dt_s);
 bool passes_fri(const Region& region, const AdaptationParams& params);
-// How long smoke at distance_m can keep its region's outline unchanged, s
-// (AdaptationParams::smoke_speed_min_m_s); infinite without a focal length or a distance.
+// How long smoke at distance_m can keep its region's outline unchanged, s: the time it takes,
+// at AdaptationParams::smoke_speed_min_m_s, to move it by outline_cells cells of cell_px
+// (AdaptationParams::still_outline_cells, or the method's own); infinite without a focal length
+// or a distance, and at 0 cells (no release).
 double longest_still_s(double distance_m, double focal_length_px, double cell_px,
-                       const AdaptationParams& params);
+                       double outline_cells, const AdaptationParams& params);
 
 }  // namespace vigil::detect

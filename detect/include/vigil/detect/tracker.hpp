@@ -94,15 +94,22 @@ struct Track {
   void record(const Observation& o);
   // The unbroken run of newest observations with the newest one's box and pixel count: how many
   // (0 without history), and the seconds from the run's first to the newest (0 with one).
+  // Counted as observations are recorded, not over the history: the growth rule's lower side
+  // waits longer than kHistory observations far away (Method 3: 39 s at 13.9 km, Method 2's
+  // bins minutes), and read from the history the run would never be longer than it.
   struct StillRun {
     int observations = 0;
     double span_s = 0;
   };
-  StillRun still_run() const;
+  StillRun still_run() const { return still_; }
   // Whether the newest observation repeats, to the pixel (box and pixel count), one of the
   // `window` before it from which a different one separates it: a region flipping between
   // shapes, as the edge of a lasting change does, while smoke does not come back to an outline.
   bool returned(std::size_t window) const;
+
+ private:
+  StillRun still_;
+  double still_since_t_s_ = 0;
 };
 
 // The IoU (of the boxes grown by the margin) below which a box that continues a track is taken for
