@@ -143,15 +143,6 @@ struct Method3Params {
   // never holds still to the pixel (our choice; found on the false alarms of seed 2, clear17,
   // docs/EVALUATION_HISTORY.md).
   double frozen_steps = 3;
-  // With the growth rule (adaptive variant), how many pixels smoke at 0.5 m/s moves a raised
-  // alarm's outline by before the rule's lower side releases the alarm if it has held still that
-  // long (in place of AdaptationParams::still_outline_cells, 8, which Methods 1 and 2 keep). Our
-  // choice, fortieth pass: Method 3's keep tests read its slow luma, and a plume whose alarm they
-  // keep changes its outline within 2 px' rise; a patch latched in its slowed far background does
-  // not (seed 59's clear16, 13.9 km: 10 px unchanged for 82 frames after its raise, released
-  // after 39 s instead of 156). Every set 1-60: no smoke frame lost, fa down (docs/EVALUATION.md);
-  // Method 1 at 2 loses 190 smoke frames on seeds 5-8.
-  double still_outline_cells = 2;
   // ... nor one whose newest outline repeats one of the last dynamics_steps with another between
   // (Track::returned): a patch flipping between two shapes reads as growth every other step
   // (our choice; found on the false alarms of seed 2, clear19, docs/EVALUATION_HISTORY.md).
@@ -296,7 +287,6 @@ struct Method3Params {
     t.add("silhouette_gap_px", &silhouette_gap_px);
     t.add("water_foot_gap_px", &water_foot_gap_px);
     t.add("frozen_steps", &frozen_steps);
-    t.add("still_outline_cells", &still_outline_cells);
     t.add("reject_returns", &reject_returns);
     t.add("lift_min", &lift_min_grey);
     t.add("sky_land_lift_share", &sky_land_lift_share);
@@ -611,7 +601,6 @@ class Method3 final : public MethodBase {
   }
 
   int confirm_frames() const override { return int(p_.confirm_frames); }
-  double still_outline_cells() const override { return p_.still_outline_cells; }
   // On the far ground an alarm is reported from the frame the motion adaptation says
   // (AdaptationParams::far_report_frame), elsewhere at once.
   int report_from_frame(const Track& track) const override {

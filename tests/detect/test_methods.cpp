@@ -518,7 +518,7 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
     c.variant = Variant::adaptive;
     c.overrides["frozen_steps"] = 0;
     c.overrides["thin_width_px"] = 0;
-    c.overrides["still_outline_cells"] = cells;
+    c.adaptation_params.still_outline_cells = cells;
     auto d = make_detector(c, maps);
     const cv::Mat bg = vigil::test::textured_background(kSize);
     int first_alarm = -1, late = 0;
@@ -541,7 +541,7 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
   CHECK(alarms_from(1000, 2500, 8, 34, 56) == 22);
   CHECK(alarms_from(1000, 2500, 8, 56, 66) == 0);
   CHECK(alarms_from(0, 2500, 8, 56, 66) >= 8);
-  // Method 3's own 2 px (Method3Params::still_outline_cells): 10 s at 2.5 km.
+  // At 2 cells: 10 s at 2.5 km.
   CHECK(alarms_from(1000, 2500, 2, 28, 60) == 0);
 }
 

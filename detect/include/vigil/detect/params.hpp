@@ -197,8 +197,8 @@ struct AdaptationParams {
   // (Method 3 seeds 1-4 0.010, Method 1 seeds 5-8 0.017); at 4 it still costs Method 1 seeds 5-8
   // 0.010; at 8 nothing (docs/EVALUATION.md). Those grids read the held time over a track's last
   // 32 observations (Track::kHistory), so the release acted only within 2.8 km; counted over the
-  // whole run (fortieth pass) 8 cells serve Method 2, while Methods 1 and 3 read their own
-  // (Method1Params, Method3Params::still_outline_cells; docs/DETECTORS.md). A 4.6-km patch is
+  // whole run (fortieth pass) 8 cells serve Methods 2 and 3, while Method 1 reads its own
+  // (Method1Params::still_outline_cells: no release; docs/DETECTORS.md). A 4.6-km patch is
   // released after 52 s, a 12-km one after 135 s. Without a focal length in the maps, no release.
   double still_outline_cells = 8.0;
   double smoke_speed_min_m_s = 0.5;

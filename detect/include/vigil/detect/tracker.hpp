@@ -95,8 +95,8 @@ struct Track {
   // The unbroken run of newest observations with the newest one's box and pixel count: how many
   // (0 without history), and the seconds from the run's first to the newest (0 with one).
   // Counted as observations are recorded, not over the history: the growth rule's lower side
-  // waits longer than kHistory observations far away (Method 3: 39 s at 13.9 km, Method 2's
-  // bins minutes), and read from the history the run would never be longer than it.
+  // waits longer than kHistory observations beyond 2.8 km (8 px take smoke 156 s at 13.9 km),
+  // and read from the history the run would never be longer than it.
   struct StillRun {
     int observations = 0;
     double span_s = 0;
