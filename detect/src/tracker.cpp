@@ -14,13 +14,17 @@ const Observation* Track::before(double t_s, double window_s) const {
 
 void Track::record(const Observation& o) {
   if (history.empty() || !history.back().same_outline(o)) {
-    still_.observations = 0;
+    still_observations_ = 0;
     still_since_t_s_ = o.t_s;
   }
-  ++still_.observations;
-  still_.span_s = o.t_s - still_since_t_s_;
+  ++still_observations_;
   history.push_back(o);
   if (history.size() > kHistory) history.pop_front();
+}
+
+Track::StillRun Track::still_run() const {
+  if (history.empty()) return {};
+  return {still_observations_, history.back().t_s - still_since_t_s_};
 }
 
 bool Track::returned(std::size_t window) const {

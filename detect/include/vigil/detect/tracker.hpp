@@ -101,15 +101,15 @@ struct Track {
     int observations = 0;
     double span_s = 0;
   };
-  StillRun still_run() const { return still_; }
+  StillRun still_run() const;
   // Whether the newest observation repeats, to the pixel (box and pixel count), one of the
   // `window` before it from which a different one separates it: a region flipping between
   // shapes, as the edge of a lasting change does, while smoke does not come back to an outline.
   bool returned(std::size_t window) const;
 
  private:
-  StillRun still_;
-  double still_since_t_s_ = 0;
+  int still_observations_ = 0;
+  double still_since_t_s_ = 0;  // when the newest outline was first seen
 };
 
 // The IoU (of the boxes grown by the margin) below which a box that continues a track is taken for
