@@ -196,11 +196,15 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // (docs/EVALUATION_HISTORY.md).
     bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
     // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
-    // held still for longer than smoke can is a patch of lasting change; the alarm goes.
+    // held still for longer than smoke can is a patch of lasting change; the alarm goes, and is
+    // not raised again while the region holds. Until the forty-first pass the rule read raised
+    // alarms alone, and the next frames raised it again: Method 2, which confirms in one frame,
+    // kept a still patch's alarm every other frame.
     const bool held_still =
-        on.growth && track.alarmed && measured &&
+        on.growth && measured &&
         track.still_run().span_s >= longest_still_s(r.distance_median_m, maps_.focal_length_px,
                                                     cell_px_, still_outline_cells(), params);
+    if (held_still) passed = false;
     // The FRI rule on a raised alarm whose region lies wholly on risk-free water (our choice):
     // smoke seen against a lake is either rising from the shore, and then its region reaches the
     // land, or drifted there from a fire whose own region carries the alarm; what stays is

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "expect_error.hpp"
@@ -543,6 +544,51 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
   CHECK(alarms_from(0, 2500, 8, 56, 66) >= 8);
   // At 2 cells: 10 s at 2.5 km.
   CHECK(alarms_from(1000, 2500, 2, 28, 60) == 0);
+}
+
+TEST_CASE("adaptive variants: a still release is not undone by the next frames' confirmation",
+          "[detect][m1][m2][adaptive]") {
+  // A translucent patch that grows until frame 20 and then holds to the pixel (no noise), seen
+  // through a 1000-px lens from distance_m. The growth rule's still release (8 cells x cell x
+  // distance_m / 1000 / 0.5 m/s) takes its alarm 16 s after the outline froze, and the alarm is
+  // not raised again while the patch holds: Method 2 confirms in one frame, Method 1 in 6, and
+  // until the forty-first pass both raised it again (every other frame, every seventh). Method
+  // 1's own setting (Method1Params::still_outline_cells 0): no release, the alarm stands, as a
+  // lasting plume's base holds its outline. Returns the alarm frames from frame 40 on.
+  const auto late_alarms = [](Method method, double distance_m, std::optional<double> cells) {
+    auto maps = flat_maps(kSize, std::pow(distance_m / 1000, 2), 0.6, distance_m, distance_m);
+    maps.focal_length_px = 1000;
+    DetectorConfig c;
+    c.method = method;
+    c.variant = Variant::adaptive;
+    // Method 1 has its own cell count; the others read the adaptations' shared one.
+    if (cells && method == Method::m1) c.overrides["still_outline_cells"] = *cells;
+    if (cells && method != Method::m1) c.adaptation_params.still_outline_cells = *cells;
+    auto d = make_detector(c, maps);
+    const cv::Mat bg = vigil::test::textured_background(kSize);
+    int first_alarm = -1, late = 0;
+    for (int k = 0; k < 60; ++k) {
+      cv::Mat frame = bg.clone();
+      const int grown = std::clamp(k - 10, 0, 10);
+      if (k >= 10) {
+        const cv::Rect box(150, kBaseRow - 12 - grown, 16 + grown, 12 + grown);
+        cv::addWeighted(bg(box), 0.5, cv::Mat(box.size(), CV_8UC3, cv::Scalar::all(185)), 0.5, 0,
+                        frame(box));
+      }
+      for (const auto& r : d->process(frame, k).regions) {
+        if (r.alarm && first_alarm < 0) first_alarm = k;
+        late += r.alarm && k >= 40;
+      }
+    }
+    CHECK(first_alarm >= 10);
+    CHECK(first_alarm < 30);
+    return late;
+  };
+  CHECK(late_alarms(Method::m1, 1000, std::nullopt) >= 15);
+  CHECK(late_alarms(Method::m1, 1000, 8.0) == 0);
+  // Method 2's cell is its 4-px bin: 16 s at 250 m.
+  CHECK(late_alarms(Method::m2, 250, 0.0) >= 15);
+  CHECK(late_alarms(Method::m2, 250, std::nullopt) == 0);
 }
 
 TEST_CASE("Method 3: a plume that has stopped growing keeps its alarm", "[detect][m3]") {
