@@ -163,6 +163,14 @@ cv::Mat still_patch_frame(const cv::Mat& bg, int k) {
   return frame;
 }
 
+// Flat ground distance_m away whose pixels cover (distance_m / 1000 m)^2 each, as through a
+// 1000-px lens, with the focal length the maps give (0: none).
+SceneMaps ground_through_lens(double distance_m, double focal_length_px) {
+  SceneMaps maps = flat_maps(kSize, std::pow(distance_m / 1000, 2), 0.6, distance_m, distance_m);
+  maps.focal_length_px = focal_length_px;
+  return maps;
+}
+
 // The same patch, grown, then flipping: every third frame its top 3 rows are gone, so it never
 // holds still three frames in a row (seed 2's clear19: a 4.6-km patch flipping between 10 and
 // 7 px).
@@ -512,8 +520,7 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
   // frames from frame `from` on, of `frames`.
   const auto alarms_from = [](double focal_length_px, double distance_m, double cells, int from,
                               int frames) {
-    auto maps = flat_maps(kSize, std::pow(distance_m / 1000, 2), 0.6, distance_m, distance_m);
-    maps.focal_length_px = focal_length_px;
+    const SceneMaps maps = ground_through_lens(distance_m, focal_length_px);
     DetectorConfig c;
     c.method = Method::m3;
     c.variant = Variant::adaptive;
@@ -556,8 +563,7 @@ TEST_CASE("adaptive variants: a still release is not undone by the next frames' 
   // 1's own setting (Method1Params::still_outline_cells 0): no release, the alarm stands, as a
   // lasting plume's base holds its outline. Returns the alarm frames from frame 40 on.
   const auto late_alarms = [](Method method, double distance_m, std::optional<double> cells) {
-    auto maps = flat_maps(kSize, std::pow(distance_m / 1000, 2), 0.6, distance_m, distance_m);
-    maps.focal_length_px = 1000;
+    const SceneMaps maps = ground_through_lens(distance_m, 1000);
     DetectorConfig c;
     c.method = method;
     c.variant = Variant::adaptive;
