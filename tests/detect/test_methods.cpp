@@ -171,6 +171,37 @@ SceneMaps ground_through_lens(double distance_m, double focal_length_px) {
   return maps;
 }
 
+// A translucent patch (half grey 185) that appears at frame 10, grows for 10 s and then holds to
+// the pixel.
+cv::Mat still_veil_frame(const cv::Mat& bg, int k) {
+  cv::Mat frame = bg.clone();
+  const int grown = std::clamp(k - 10, 0, 10);
+  if (k >= 10) {
+    const cv::Rect box(150, kBaseRow - 12 - grown, 16 + grown, 12 + grown);
+    cv::addWeighted(bg(box), 0.5, cv::Mat(box.size(), CV_8UC3, cv::Scalar::all(185)), 0.5, 0,
+                    frame(box));
+  }
+  return frame;
+}
+
+// A detector's first alarm frame over `frames` frames of a scene on the test background (-1:
+// none), and its alarm regions from frame `from` on.
+struct AlarmTimes {
+  int first_alarm_frame = -1;
+  int late_alarms = 0;
+};
+AlarmTimes alarm_times(Detector& detector, int frames, int from,
+                       cv::Mat (*frame_at)(const cv::Mat&, int)) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  AlarmTimes times;
+  for (int k = 0; k < frames; ++k)
+    for (const auto& r : detector.process(frame_at(bg, k), k).regions) {
+      if (r.alarm && times.first_alarm_frame < 0) times.first_alarm_frame = k;
+      times.late_alarms += r.alarm && k >= from;
+    }
+  return times;
+}
+
 // The same patch, grown, then flipping: every third frame its top 3 rows are gone, so it never
 // holds still three frames in a row (seed 2's clear19: a 4.6-km patch flipping between 10 and
 // 7 px).
@@ -528,17 +559,9 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
     c.overrides["thin_width_px"] = 0;
     c.adaptation_params.still_outline_cells = cells;
     auto d = make_detector(c, maps);
-    const cv::Mat bg = vigil::test::textured_background(kSize);
-    int first_alarm = -1, late = 0;
-    for (int k = 0; k < frames; ++k) {
-      const cv::Mat frame = still_patch_frame(bg, k);
-      for (const auto& r : d->process(frame, k).regions) {
-        if (r.alarm && first_alarm < 0) first_alarm = k;
-        late += r.alarm && k >= from;
-      }
-    }
-    CHECK(first_alarm >= 10);
-    return late;
+    const AlarmTimes times = alarm_times(*d, frames, from, still_patch_frame);
+    CHECK(times.first_alarm_frame >= 10);
+    return times.late_alarms;
   };
   // 1 km, 8 px: released 16 s after it froze, from frame 32 on.
   CHECK(alarms_from(1000, 1000, 8, 34, 60) == 0);
@@ -555,10 +578,10 @@ TEST_CASE("adaptive variants: a region that holds still longer than smoke can lo
 
 TEST_CASE("adaptive variants: a still release is not undone by the next frames' confirmation",
           "[detect][m1][m2][adaptive]") {
-  // A translucent patch that grows until frame 20 and then holds to the pixel (no noise), seen
-  // through a 1000-px lens from distance_m. The growth rule's still release (8 cells x cell x
-  // distance_m / 1000 / 0.5 m/s) takes its alarm 16 s after the outline froze, and the alarm is
-  // not raised again while the patch holds: Method 2 confirms in one frame, Method 1 in 6, and
+  // The translucent patch (still_veil_frame: grows until frame 20, then holds to the pixel, no
+  // noise), seen through a 1000-px lens from distance_m. The growth rule's still release (8 cells x
+  // cell x distance_m / 1000 / 0.5 m/s) takes its alarm 16 s after the outline froze, and the alarm
+  // is not raised again while the patch holds: Method 2 confirms in one frame, Method 1 in 6, and
   // until the forty-first pass both raised it again (every other frame, every seventh). Method
   // 1's own setting (Method1Params::still_outline_cells 0): no release, the alarm stands, as a
   // lasting plume's base holds its outline. Returns the alarm frames from frame 40 on.
@@ -571,24 +594,10 @@ TEST_CASE("adaptive variants: a still release is not undone by the next frames' 
     if (cells && method == Method::m1) c.overrides["still_outline_cells"] = *cells;
     if (cells && method != Method::m1) c.adaptation_params.still_outline_cells = *cells;
     auto d = make_detector(c, maps);
-    const cv::Mat bg = vigil::test::textured_background(kSize);
-    int first_alarm = -1, late = 0;
-    for (int k = 0; k < 60; ++k) {
-      cv::Mat frame = bg.clone();
-      const int grown = std::clamp(k - 10, 0, 10);
-      if (k >= 10) {
-        const cv::Rect box(150, kBaseRow - 12 - grown, 16 + grown, 12 + grown);
-        cv::addWeighted(bg(box), 0.5, cv::Mat(box.size(), CV_8UC3, cv::Scalar::all(185)), 0.5, 0,
-                        frame(box));
-      }
-      for (const auto& r : d->process(frame, k).regions) {
-        if (r.alarm && first_alarm < 0) first_alarm = k;
-        late += r.alarm && k >= 40;
-      }
-    }
-    CHECK(first_alarm >= 10);
-    CHECK(first_alarm < 30);
-    return late;
+    const AlarmTimes times = alarm_times(*d, 60, 40, still_veil_frame);
+    CHECK(times.first_alarm_frame >= 10);
+    CHECK(times.first_alarm_frame < 30);
+    return times.late_alarms;
   };
   CHECK(late_alarms(Method::m1, 1000, std::nullopt) >= 15);
   CHECK(late_alarms(Method::m1, 1000, 8.0) == 0);
