@@ -12,6 +12,12 @@
 // light ramps do not bias it. It is compensated only when windows agree on it and when it jumps
 // from frame to frame as a shake does: what else moves a window's content (clouds, shadows,
 // smoke) moves it alone, or steadily.
+//
+// Known limit (measured against the simulator's true shake, docs/EVALUATION.md, forty-second
+// pass): the most textured windows are often those that hold the skyline, and clouds drifting
+// above it bias all of them alike. They then agree with each other, outvote the windows of the
+// land below, which are retired, and carry a growing error (up to 0.6 px) until they disagree
+// and no shift is measured for the rest of the reference period.
 
 #include <opencv2/core.hpp>
 
