@@ -236,6 +236,28 @@ std::vector<Candidate> candidates_of(const cv::Mat1b& foreground, int min_pixels
   return out;
 }
 
+void mark_sky_from_top(const cv::Mat& bgr, const SkyLikeParams& params, cv::Mat1b& out,
+                       std::uint8_t value) {
+  CV_Assert(bgr.type() == CV_8UC3 && out.size() == bgr.size());
+  const int stop = std::max(1, int(params.end_px));
+  for (int u = 0; u < bgr.cols; ++u) {
+    int misses = 0;
+    for (int v = 0; v < bgr.rows && misses < stop; ++v) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      const int b = p[0], g = p[1], r = p[2];
+      const bool bluish = b - r >= params.blue_margin && b >= g;
+      const bool cloud = (r + g + b) / 3 >= params.cloud_brightness_min &&
+                         std::max({r, g, b}) - std::min({r, g, b}) < params.cloud_spread_max;
+      if (bluish || cloud) {
+        misses = 0;
+        out(v, u) = value;
+      } else {
+        ++misses;
+      }
+    }
+  }
+}
+
 void running_mean_q8(const cv::Mat1b& frame, double weight_new, cv::Mat1w& mean) {
   if (mean.size() != frame.size() || !(weight_new < 1)) {
     frame.convertTo(mean, CV_16U, kGreyFixedOne);

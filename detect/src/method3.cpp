@@ -256,11 +256,11 @@ struct Method3Params {
   // from 27 to 3 and the standard one's from 35 to 25; on the held-out seeds 5-8 the standard
   // one's from 55 to 32; not one smoke frame lost.
   double shift_share_max = 0.7;
-  // Standard variant's segmentation (our choice, redone every 60 s): sky-like = blue above red by
-  // this margin and not below green, or a cloud: mean above 170 with channels within 30; the
-  // sky ends after this many pixels down a column that are neither.
-  double sky_blue_margin = 8, cloud_brightness_min = 170, cloud_spread_max = 30;
-  double sky_end_px = 3, segmentation_period_s = 60;
+  // Standard variant's segmentation (our choice, redone every 60 s): the sky seen from the top
+  // (mark_sky_from_top: blue above red by 8 and not below green, or a cloud, mean above 170 with
+  // channels within 30; the sky ends after 3 pixels down a column that are neither).
+  SkyLikeParams sky;
+  double segmentation_period_s = 60;
   // Consecutive passing frames that raise the alarm: 1, chosen by the sweep (docs/EVALUATION.md;
   // pooled over seeds 1-4). Until the sixteenth pass 2: one frame then quadrupled the false
   // alarms, most of them haze and light changes that the surround test now rejects.
@@ -277,7 +277,7 @@ struct Method3Params {
     t.add("channel_spread_max", &channel_spread_max);
     t.add("energy_ratio_max", &energy_ratio_max);
     t.add("dynamics_growing_min", &dynamics_growing_min);
-    t.add("sky_blue_margin", &sky_blue_margin);
+    t.add("sky_blue_margin", &sky.blue_margin);
     t.add("growth_span_s", &growth_span_s);
     t.add("young_span_s", &young_span_s);
     t.add("young_box_slack_px", &young_box_slack_px);
@@ -338,23 +338,7 @@ class Method3 final : public MethodBase {
   void segment(const cv::Mat& bgr) {
     context_.create(bgr.size());
     context_.setTo(kLand);
-    const int stop = std::max(1, int(p_.sky_end_px));
-    for (int u = 0; u < bgr.cols; ++u) {
-      int misses = 0;
-      for (int v = 0; v < bgr.rows && misses < stop; ++v) {
-        const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
-        const int b = p[0], g = p[1], r = p[2];
-        const bool bluish = b - r >= p_.sky_blue_margin && b >= g;
-        const bool cloud = (r + g + b) / 3 >= p_.cloud_brightness_min &&
-                           std::max({r, g, b}) - std::min({r, g, b}) < p_.cloud_spread_max;
-        if (bluish || cloud) {
-          misses = 0;
-          context_(v, u) = kSky;
-        } else {
-          ++misses;
-        }
-      }
-    }
+    mark_sky_from_top(bgr, p_.sky, context_, kSky);
   }
 
   std::vector<Candidate> find_candidates(const FrameInput& in) override {

@@ -39,10 +39,21 @@ double smaller_eigenvalue(double xx, double xy, double yy) {
   return 0.5 * (xx + yy - std::sqrt((xx - yy) * (xx - yy) + 4 * xy * xy));
 }
 
-// Zero mean and unit deviation, so a gain or offset between frames is not read as a shift.
-cv::Mat1f normalised(const cv::Mat1f& window) {
+// The mean |fine texture| (filter()) over the sky seen from the top, grey levels, from which the
+// sky holds clouds and is left out of the windows' measure (our choice: on the suite's first
+// frames a clear sky reads 0.40-0.73, a sky with clouds 1.78-2.86; docs/EVALUATION.md,
+// forty-second pass). A clear sky is kept: the skyline under it is a static edge, the most
+// precise texture a window can hold.
+constexpr double kCloudTextureGrey = 1.25;
+// How far below a cloudy sky a pixel's fine texture still reads the clouds, px: the 15-px box
+// mean of filter() reaches 7 px, the Gaussian and the gradients 2 more.
+constexpr int kSkyReachPx = 9;
+
+// Zero mean and unit deviation over the land pixels, so a gain or offset between frames is not
+// read as a shift.
+cv::Mat1f normalised(const cv::Mat1f& window, const cv::Mat1b& land) {
   cv::Scalar mean, deviation;
-  cv::meanStdDev(window, mean, deviation);
+  cv::meanStdDev(window, mean, deviation, land);
   cv::Mat1f out;
   window.convertTo(out, CV_32F, 1.0 / std::max(deviation[0], 1e-6),
                    -mean[0] / std::max(deviation[0], 1e-6));
@@ -136,7 +147,7 @@ std::optional<cv::Point2d> Stabiliser::align(const cv::Mat& source, const Level&
   for (int k = 0; k < kIterations; ++k) {
     cv::getRectSubPix(source, level.grad_x.size(), cv::Point2f(centre + p), window, CV_32F);
     cv::Scalar mean, deviation;
-    cv::meanStdDev(window, mean, deviation);
+    cv::meanStdDev(window, mean, deviation, level.land);
     const double scale = 1.0 / std::max(deviation[0], 1e-6);
     const auto b = [&](const cv::Mat1f& grad, double grad_reference, double grad_sum) {
       return grad_reference - scale * (grad.dot(window) - mean[0] * grad_sum);
@@ -167,15 +178,24 @@ bool Stabiliser::shaking() const {
   return std::sqrt(sum_squares / double(steps.size())) >= params_.shake_min_px;
 }
 
-void Stabiliser::set_reference(Window& window, const cv::Mat1f& luma) {
+void Stabiliser::set_reference(Window& window, const cv::Mat1f& luma, const cv::Mat1b& land) {
   cv::Mat1f half;
   cv::pyrDown(luma, half);
+  // A half-resolution pixel reads the full-resolution ones within 2 px (pyrDown's 5 x 5 kernel).
+  cv::Mat1b eroded, half_land;
+  cv::erode(land, eroded, cv::Mat(), cv::Point(-1, -1), 2);
+  cv::resize(eroded, half_land, half.size(), 0, 0, cv::INTER_NEAREST);
   const cv::Mat1f* sources[2] = {&luma, &half};
+  const cv::Mat1b* lands[2] = {&land, &half_land};
   for (int l = 0; l < 2; ++l) {
     Level& level = window.levels[l];
-    const cv::Mat1f reference = normalised(*sources[l]);
+    level.land = lands[l]->clone();
+    const cv::Mat1f reference = normalised(*sources[l], level.land);
     cv::Sobel(reference, level.grad_x, CV_32F, 1, 0, 3, 1.0 / 8);
     cv::Sobel(reference, level.grad_y, CV_32F, 0, 1, 3, 1.0 / 8);
+    // The sky's pixels take no part: their gradients are zero.
+    level.grad_x.setTo(0, level.land == 0);
+    level.grad_y.setTo(0, level.land == 0);
     const double xx = level.grad_x.dot(level.grad_x), yy = level.grad_y.dot(level.grad_y);
     const double xy = level.grad_x.dot(level.grad_y);
     level.inverse_hessian = cv::Matx22d(xx, xy, xy, yy).inv();
@@ -213,9 +233,19 @@ bool Stabiliser::choose_windows(const cv::Mat& bgr) {
   cv::Mat grey, luma, scratch;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
   filter(grey, luma, scratch);
+  // The pixels measured: all but a sky that holds clouds (kCloudTextureGrey).
+  cv::Mat1b sky(bgr.size(), std::uint8_t(0)), land(bgr.size(), std::uint8_t(255));
+  mark_sky_from_top(bgr, params_.sky, sky, 255);
+  if (cv::countNonZero(sky) > 0 && cv::mean(cv::abs(luma), sky)[0] >= kCloudTextureGrey) {
+    // With the rows below it whose fine texture the clouds' change reaches (kSkyReachPx).
+    cv::dilate(sky, sky, cv::getStructuringElement(cv::MORPH_RECT, {1, 2 * kSkyReachPx + 1}));
+    land.setTo(0, sky);
+  }
   cv::Mat1f gx, gy;
   cv::Sobel(luma, gx, CV_32F, 1, 0, 3, 1.0 / 8);
   cv::Sobel(luma, gy, CV_32F, 0, 1, 3, 1.0 / 8);
+  gx.setTo(0, land == 0);
+  gy.setTo(0, land == 0);
   cv::Mat sums[3];
   cv::integral(gx.mul(gx), sums[0], CV_64F);
   cv::integral(gx.mul(gy), sums[1], CV_64F);
@@ -250,7 +280,7 @@ bool Stabiliser::choose_windows(const cv::Mat& bgr) {
     // Filtered as measure() filters: from the window and its margin alone.
     cv::cvtColor(bgr(grown_by(rect, margin)), grey_, cv::COLOR_BGR2GRAY);
     filter(grey_, smooth_, scratch_);
-    set_reference(w, smooth_(cv::Rect(margin, margin, side, side)));
+    set_reference(w, smooth_(cv::Rect(margin, margin, side, side)), land(rect));
     windows_.push_back(std::move(w));
   }
   return !windows_.empty();
@@ -277,7 +307,8 @@ std::optional<cv::Point2d> Stabiliser::measure_shift(const cv::Mat& bgr) {
       if (cv::norm(measured[k].second - anchor) <= params_.agreement_px) group.push_back(k);
     if (group.size() > best.size()) best = std::move(group);
   }
-  if (int(best.size()) < params_.windows_agreeing) return std::nullopt;
+  if (int(best.size()) < std::min(params_.windows_agreeing, int(windows_.size())))
+    return std::nullopt;
   // A window out of the group kStrikesToRetire measured frames in a row follows content of its
   // own and is no longer asked (until the windows are chosen anew with the next reference).
   for (std::size_t k = 0; k < measured.size(); ++k) {

@@ -213,6 +213,70 @@ TEST_CASE("the stabiliser: content drifting through one window does not carry th
   }
 }
 
+TEST_CASE("the stabiliser: clouds drifting above the skyline do not carry the measure",
+          "[detect][stab]") {
+  // Hazy land under a skyline, and clouds drifting 0.4 px a frame above it while the whole
+  // view shakes: the windows that hold the skyline hold the clouds' texture too and, ranked
+  // first, outnumber the land's. Until the forty-second pass they agreed on the clouds' drift
+  // and carried it (errors of 1.5-4.6 px here; seed 75's clear17: up to 0.6 px). Now a sky that
+  // holds clouds is left out of every window.
+  cv::Mat view = ridge_view();
+  view(cv::Rect(0, 0, kSize.width, 150)).setTo(cv::Scalar(230, 215, 200));  // the horizon sky
+  cv::Mat land = view(cv::Rect(0, 150, kSize.width, kSize.height - 150));
+  cv::addWeighted(land, 0.2, cv::Mat(land.size(), CV_8UC3, cv::Scalar(200, 195, 185)), 0.8, 0,
+                  land);  // a fifth of its contrast, as far land in haze
+  cv::Mat clouds(150, kSize.width + 40, CV_8UC3);
+  cv::RNG rng(3);
+  cv::Mat1f puff(clouds.rows / 3, clouds.cols / 3);
+  rng.fill(puff, cv::RNG::UNIFORM, 0, 1);
+  cv::resize(puff, puff, clouds.size(), 0, 0, cv::INTER_CUBIC);
+  for (int v = 0; v < clouds.rows; ++v)
+    for (int u = 0; u < clouds.cols; ++u) {
+      // The sky's colour toward a cloud's white (the simulator's, docs/SIMULATOR.md).
+      const float density = std::clamp((puff(v, u) - 0.4f) * 2.5f, 0.0f, 1.0f);
+      clouds.at<cv::Vec3b>(v, u) = cv::Vec3b(cv::saturate_cast<uchar>(230 + 10 * density),
+                                             cv::saturate_cast<uchar>(215 + 21 * density),
+                                             cv::saturate_cast<uchar>(200 + 35 * density));
+    }
+  const auto scene = [&](int k) {
+    cv::Mat frame = view.clone(), drifted;
+    cv::warpAffine(clouds, drifted, cv::Matx23d(1, 0, 0.4 * k - 20, 0, 1, 0), clouds.size(),
+                   cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    drifted(cv::Rect(0, 0, kSize.width, 150)).copyTo(frame(cv::Rect(0, 0, kSize.width, 150)));
+    return frame;
+  };
+  Stabiliser stabiliser;
+  cv::Mat out;
+  stabiliser.apply(vigil::test::with_noise(scene(0), 0), 0, out);
+  for (int k = 1; k <= 24; ++k) {
+    CAPTURE(k);
+    const double dx = k % 2 ? 0.6 : -0.7, dy = k % 3 ? -0.5 : 0.7;
+    stabiliser.apply(vigil::test::with_noise(shifted(scene(k), dx, dy), k), k, out);
+    CHECK(stabiliser.last_shift_px().x == Approx(dx).margin(0.05));
+    CHECK(stabiliser.last_shift_px().y == Approx(dy).margin(0.05));
+  }
+}
+
+TEST_CASE("the stabiliser measures with one window where only one has texture", "[detect][stab]") {
+  // A hazy view with a single textured patch of land (the real tile's views, where one window
+  // passes the texture floor): until the forty-second pass two agreeing windows were asked, and
+  // such a view was never compensated.
+  cv::Mat view(kSize, CV_8UC3, cv::Scalar(150, 160, 150));
+  vigil::test::textured_background(cv::Size(60, 60)).copyTo(view(cv::Rect(200, 250, 60, 60)));
+  Stabiliser stabiliser;
+  cv::Mat out;
+  stabiliser.apply(vigil::test::with_noise(view, 0), 0, out);
+  for (int k = 1; k <= 8; ++k) {
+    CAPTURE(k);
+    const double dx = k % 2 ? 0.8 : -0.6, dy = k % 3 ? 0.5 : -0.9;
+    const auto compensated =
+        stabiliser.apply(vigil::test::with_noise(shifted(view, dx, dy), k), k, out);
+    CHECK(stabiliser.last_shift_px().x == Approx(dx).margin(0.05));
+    CHECK(stabiliser.last_shift_px().y == Approx(dy).margin(0.05));
+    CHECK(compensated.has_value() == (k >= 2));
+  }
+}
+
 TEST_CASE("the stabiliser's renewed reference keeps the first frame's alignment",
           "[detect][stab]") {
   // A shake about a 1.5-px offset, over several reference periods: every frame is still

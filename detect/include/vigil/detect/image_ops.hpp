@@ -90,6 +90,21 @@ bool any_column_foot(const cv::Mat1b& mask, At at) {
   return false;
 }
 
+// The sky seen from the top of an 8-bit BGR frame, told by its colours alone (no maps): per
+// column, the run of sky-like pixels from the top row, bluish or bright and grey as clouds are,
+// that ends at the first end_px pixels down the column that are neither. Distant hazy ridges look
+// like sky too. Method 3's standard context and the stabiliser's windows (our choice).
+struct SkyLikeParams {
+  double blue_margin = 8;  // grey levels of blue above red, with blue not below green
+  // A cloud: mean of the channels at least this, grey levels, with the channels within spread.
+  double cloud_brightness_min = 170, cloud_spread_max = 30;
+  double end_px = 3;
+};
+// Sets out (bgr-sized, 8-bit, allocated by the caller) to value where that sky is, and leaves
+// every other pixel as it was.
+void mark_sky_from_top(const cv::Mat& bgr, const SkyLikeParams& params, cv::Mat1b& out,
+                       std::uint8_t value);
+
 // A.1 step 5: of 5 equally spaced horizontal and 5 vertical lines across the mask, how many cross
 // the region in one run (gaps of up to max_gap_px pixels are ignored).
 int convex_lines(const cv::Mat1b& mask, int max_gap_px = 2);

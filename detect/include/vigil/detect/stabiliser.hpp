@@ -13,13 +13,14 @@
 // from frame to frame as a shake does: what else moves a window's content (clouds, shadows,
 // smoke) moves it alone, or steadily.
 //
-// Known limit (measured against the simulator's true shake, docs/EVALUATION.md, forty-second
-// pass): the most textured windows are often those that hold the skyline, and clouds drifting
-// above it bias all of them alike. They then agree with each other, outvote the windows of the
-// land below, which are retired, and carry a growing error (up to 0.6 px) until they disagree
-// and no shift is measured for the rest of the reference period.
+// Measured against the simulator's true shake (docs/EVALUATION.md, forty-second pass): the most
+// textured windows are often those that hold the skyline, and clouds drifting above it biased all
+// of them alike, so that they agreed, outvoted the land's windows and carried errors of up to
+// 0.9 px. A sky that holds clouds is therefore left out of every window (StabiliserParams::sky).
 
 #include <opencv2/core.hpp>
+
+#include "vigil/detect/image_ops.hpp"
 
 #include <deque>
 #include <optional>
@@ -35,8 +36,11 @@ struct StabiliserParams {
   int window_px = 192;
   int windows = 6;
   // A shift is the mean of the largest group of windows that measure it within agreement_px of
-  // one of them, and is compensated only when the group holds windows_agreeing windows; a
-  // window out of the group 3 measured frames in a row is no longer asked (our choice).
+  // one of them, and is compensated only when the group holds windows_agreeing windows, or every
+  // window chosen where fewer were; a window out of the group 3 measured frames in a row is no
+  // longer asked (our choice). A view with one textured window is measured by it alone (the
+  // real tile's, where it is within 0.05 px of the true shake), and its shift still has to jump
+  // as a shake does; until the forty-second pass such a view was never compensated.
   int windows_agreeing = 2;
   double agreement_px = 0.1;
   // Only a shaking mast is compensated: the measured shift must jump from frame to frame by
@@ -44,6 +48,15 @@ struct StabiliserParams {
   // creeps steadily is one whose windows hold drifting clouds or shadows (a mast does not creep
   // by tenths of a pixel per second), and warping it would move the still land (our choice).
   double shake_min_px = 0.2;
+  // The sky seen from the top of the reference frame, told by its colours (mark_sky_from_top; no
+  // maps, so both variants alike): where its fine texture shows clouds, it and the rows below it
+  // that the windows' filter reads are left out of every window's measure; a clear sky is kept,
+  // and the skyline under it is a static edge. Blue above red by 25 and clouds from 215 grey
+  // (Method 3's segmentation asks 8 and 170), so that less of the hazy land under the skyline,
+  // whose texture the windows need, is taken for sky; and the sky ends at 8 rows that are
+  // neither (Method 3: 3), so that it reaches past the mixtures of cloud and sky that are
+  // neither (our choice, docs/EVALUATION.md, forty-second pass).
+  SkyLikeParams sky{25, 215, 30, 8};
   // Largest shift measured, px; a larger one (a preset change, a knock) is not compensated.
   double max_shift_px = 4.0;
   // Shifts below this are not compensated, px: a still mast's frames are handed on untouched,
@@ -81,6 +94,7 @@ class Stabiliser {
     cv::Matx22d inverse_hessian;
     // Sums over the window: gradient x reference, and the gradient itself.
     double grad_x_reference = 0, grad_y_reference = 0, grad_x_sum = 0, grad_y_sum = 0;
+    cv::Mat1b land;  // the pixels measured (255): all but a cloudy sky's and the rows it reaches
   };
   struct Window {
     cv::Rect rect;    // in frame coordinates
@@ -91,7 +105,8 @@ class Stabiliser {
   // has texture enough.
   bool choose_windows(const cv::Mat& bgr);
   void start_reference(const cv::Mat& bgr, double t_s);
-  void set_reference(Window& window, const cv::Mat1f& luma);  // luma filtered
+  // luma filtered, land = the window's pixels that are measured (255)
+  void set_reference(Window& window, const cv::Mat1f& luma, const cv::Mat1b& land);
   std::optional<cv::Point2d> measure(const cv::Mat& bgr, Window& window);
   std::optional<cv::Point2d> measure_shift(const cv::Mat& bgr);
   static std::optional<cv::Point2d> align(const cv::Mat& source, const Level& level, cv::Point2d p,
