@@ -218,8 +218,8 @@ TEST_CASE("the stabiliser: clouds drifting above the skyline do not carry the me
   // Hazy land under a skyline, and clouds drifting 0.4 px a frame above it while the whole
   // view shakes: the windows that hold the skyline hold the clouds' texture too and, ranked
   // first, outnumber the land's. Until the forty-second pass they agreed on the clouds' drift
-  // and carried it (errors of 1.5-4.6 px here; seed 75's clear17: up to 0.6 px). Now a sky that
-  // holds clouds is left out of every window.
+  // and carried it (errors of up to 4.6 px here, and no measure on 13 of the 24 frames; seed 75's
+  // clear17: up to 0.6 px). Now a sky that holds clouds is left out of every window.
   cv::Mat view = ridge_view();
   view(cv::Rect(0, 0, kSize.width, 150)).setTo(cv::Scalar(230, 215, 200));  // the horizon sky
   cv::Mat land = view(cv::Rect(0, 150, kSize.width, kSize.height - 150));
