@@ -189,13 +189,18 @@ void Stabiliser::set_reference(Window& window, const cv::Mat1f& luma, const cv::
   const cv::Mat1b* lands[2] = {&land, &half_land};
   for (int l = 0; l < 2; ++l) {
     Level& level = window.levels[l];
-    level.land = lands[l]->clone();
+    // A window that holds no sky left out keeps no mask: its measure reads every pixel, at no
+    // cost in the per-frame steps (cv::meanStdDev without a mask).
+    const bool all_land = cv::countNonZero(*lands[l]) == int(lands[l]->total());
+    level.land = all_land ? cv::Mat1b() : lands[l]->clone();
     const cv::Mat1f reference = normalised(*sources[l], level.land);
     cv::Sobel(reference, level.grad_x, CV_32F, 1, 0, 3, 1.0 / 8);
     cv::Sobel(reference, level.grad_y, CV_32F, 0, 1, 3, 1.0 / 8);
-    // The sky's pixels take no part: their gradients are zero.
-    level.grad_x.setTo(0, level.land == 0);
-    level.grad_y.setTo(0, level.land == 0);
+    if (!all_land) {
+      // The sky's pixels take no part: their gradients are zero.
+      level.grad_x.setTo(0, level.land == 0);
+      level.grad_y.setTo(0, level.land == 0);
+    }
     const double xx = level.grad_x.dot(level.grad_x), yy = level.grad_y.dot(level.grad_y);
     const double xy = level.grad_x.dot(level.grad_y);
     level.inverse_hessian = cv::Matx22d(xx, xy, xy, yy).inv();

@@ -94,7 +94,8 @@ class Stabiliser {
     cv::Matx22d inverse_hessian;
     // Sums over the window: gradient x reference, and the gradient itself.
     double grad_x_reference = 0, grad_y_reference = 0, grad_x_sum = 0, grad_y_sum = 0;
-    cv::Mat1b land;  // the pixels measured (255): all but a cloudy sky's and the rows it reaches
+    // The pixels measured (255): all but a cloudy sky's and the rows it reaches; empty = all.
+    cv::Mat1b land;
   };
   struct Window {
     cv::Rect rect;    // in frame coordinates
