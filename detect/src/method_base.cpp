@@ -77,7 +77,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
 
   // Our choice, both variants: the frame is shifted back onto the preset's first view before
   // anything else, so that mast shake does not move edges across the per-pixel models.
-  const cv::Mat& frame = stabiliser_.apply(bgr, t_s, stabilised_) ? stabilised_ : bgr;
+  const std::optional<cv::Point2d> compensated = stabiliser_.apply(bgr, t_s, stabilised_);
+  const cv::Mat& frame = compensated ? stabilised_ : bgr;
   if (needs_chroma())
     luma_and_chroma(frame, luma_, chroma_, scratch_);
   else if (needs_luma())
@@ -103,6 +104,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
   const auto& on = config_.adaptations;
   const auto& params = config_.adaptation_params;
   FrameResult out;
+  out.compensated_shift_px = compensated.value_or(cv::Point2d());
   // Every region is measured before any is judged: a piece of a plume seen against the sky
   // takes its measure from the piece below it (measure_sky_pieces).
   out.regions.resize(candidates.size());

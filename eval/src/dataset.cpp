@@ -1,6 +1,7 @@
 #include "vigil/eval/dataset.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -69,6 +70,14 @@ Dataset load_dataset(const std::filesystem::path& dir, const LoadOptions& option
         e.smoke_distance_m = f.at("smoke_distance_m").get<double>();
       if (f.contains("smoke_contrast") && !f.at("smoke_contrast").is_null())
         e.smoke_contrast = f.at("smoke_contrast").get<double>();
+      if (f.contains("shake_px") && !f.at("shake_px").is_null()) {
+        const json& shake = f.at("shake_px");
+        if (!shake.is_array() || shake.size() != 2 || !shake[0].is_number() ||
+            !shake[1].is_number() || !std::isfinite(shake[0].get<double>()) ||
+            !std::isfinite(shake[1].get<double>()))
+          fail(manifest, where + ": 'shake_px' must be [dx, dy], two finite numbers");
+        e.shake_px = cv::Point2d(shake[0].get<double>(), shake[1].get<double>());
+      }
       if (!std::filesystem::exists(d.path_of(e.image)))
         fail(manifest, where + ": image '" + e.image + "' is missing");
       if (e.mask && !std::filesystem::exists(d.path_of(*e.mask)))
@@ -113,6 +122,7 @@ void write_manifest(const Dataset& d) {
         {"mask", f.mask ? json(*f.mask) : json(nullptr)},
         {"smoke_distance_m", f.smoke_distance_m ? json(*f.smoke_distance_m) : json(nullptr)}};
     if (f.smoke_contrast) frame["smoke_contrast"] = *f.smoke_contrast;
+    if (f.shake_px) frame["shake_px"] = {f.shake_px->x, f.shake_px->y};
     frames.push_back(frame);
   }
   json source = nullptr;

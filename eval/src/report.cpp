@@ -156,6 +156,35 @@ json placement_json(const RunOutcome& r) {
           {"within_25_percent", double(within) / double(errors.size())}};
 }
 
+json shake_json(const ShakeOutcome& s) {
+  return {{"frames", s.frames},
+          {"compensated_frames", s.compensated_frames},
+          {"frames_off", s.frames_off},
+          {"mean_residual_px", s.frames ? s.residual_sum_px / double(s.frames) : 0.0}};
+}
+
+// The mast-shake compensation against the true shake (where the frames carry it), over the
+// sequences whose camera shook and over those whose camera held still: a compensation that
+// warps a still frame moves the edges it is there to hold.
+json stabiliser_json(const RunOutcome& r) {
+  ShakeOutcome shaken, still;
+  std::size_t shaken_sequences = 0, still_sequences = 0;
+  for (const auto& seq : r.sequences) {
+    if (!seq.shake) continue;
+    ShakeOutcome& into = seq.shake->shaken ? shaken : still;
+    (seq.shake->shaken ? shaken_sequences : still_sequences) += 1;
+    into.frames += seq.shake->frames;
+    into.compensated_frames += seq.shake->compensated_frames;
+    into.frames_off += seq.shake->frames_off;
+    into.residual_sum_px += seq.shake->residual_sum_px;
+  }
+  if (shaken_sequences + still_sequences == 0) return nullptr;
+  json shaken_json = shake_json(shaken), still_json = shake_json(still);
+  shaken_json["sequences"] = shaken_sequences;
+  still_json["sequences"] = still_sequences;
+  return {{"off_px", kShakeOffPx}, {"shaken", shaken_json}, {"still", still_json}};
+}
+
 json run_json(const RunOutcome& r) {
   const Measures g = measures_of(r.global);
   std::size_t with_smoke = 0, detected = 0;
@@ -175,6 +204,10 @@ json run_json(const RunOutcome& r) {
                             {"source_distance_m", optional_json(s.source_distance_m)},
                             {"smoke_frames", s.smoke_frames},
                             {"detected_frames", s.detected_frames}});
+    if (s.shake) {
+      per_sequence.back()["stabiliser"] = shake_json(*s.shake);
+      per_sequence.back()["stabiliser"]["shaken"] = s.shake->shaken;
+    }
   }
   return {{"method", r.method},
           {"variant", r.variant},
@@ -200,6 +233,7 @@ json run_json(const RunOutcome& r) {
           {"by_distance", bands_json(r)},
           {"by_contrast", contrast_json(r)},
           {"placement", placement_json(r)},
+          {"stabiliser", stabiliser_json(r)},
           {"per_sequence", per_sequence},
           {"detector",
            {{"parameters", named_values(r.method_parameters)},
@@ -274,6 +308,32 @@ void write_tables(const json& summary, const std::filesystem::path& path) {
     std::snprintf(line, sizeof line, "%.3f | %.3f |\n", p["median_relative_error"].get<double>(),
                   p["within_25_percent"].get<double>());
     md << line;
+  }
+  bool shake_known = false;
+  for (const auto& r : summary["runs"])
+    shake_known = shake_known || !r["stabiliser"].is_null();
+  if (shake_known) {
+    md << "\n## Mast-shake compensation against the true shake\n\nFrames whose input to the "
+          "detector still lies more than "
+       << kShakeOffPx
+       << " px from the sequence's first frame after the compensation, and the mean residual, "
+          "over the sequences whose camera shook and those whose camera held still.\n\n| method "
+          "| shaken sequences | frames off | compensated frames | mean residual (px) | still "
+          "sequences | frames off |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& r : summary["runs"]) {
+      const auto& s = r["stabiliser"];
+      if (s.is_null()) continue;
+      const auto& a = s["shaken"];
+      const auto& b = s["still"];
+      std::snprintf(line, sizeof line,
+                    "| %s - %s | %zu | %zu of %zu | %zu | %.3f | %zu | %zu of %zu |\n",
+                    r["method"].get<std::string>().c_str(), r["variant"].get<std::string>().c_str(),
+                    a["sequences"].get<std::size_t>(), a["frames_off"].get<std::size_t>(),
+                    a["frames"].get<std::size_t>(), a["compensated_frames"].get<std::size_t>(),
+                    a["mean_residual_px"].get<double>(), b["sequences"].get<std::size_t>(),
+                    b["frames_off"].get<std::size_t>(), b["frames"].get<std::size_t>());
+      md << line;
+    }
   }
   md << "\n## Time to first alarm on the smoke (s)\n\n| method | sequence | seconds "
         "|\n|---|---|---|\n";

@@ -35,6 +35,20 @@ void write_region_rows(std::ostream& csv, std::size_t frame, double t_s,
   }
 }
 
+// The frame's residual after the mast-shake compensation: true_shift_px, the frame's shake less
+// the first frame's (the stabiliser aligns every frame with the first, detect/stabiliser.hpp),
+// against the shift the detector took out.
+void score_shake(cv::Point2d true_shift_px, cv::Point2d compensated_px, FrameOutcome& o,
+                 ShakeOutcome& sequence) {
+  o.compensated = compensated_px != cv::Point2d();
+  o.shake_residual_px = cv::norm(true_shift_px - compensated_px);
+  sequence.shaken = sequence.shaken || cv::norm(true_shift_px) > kShakeOffPx;
+  ++sequence.frames;
+  sequence.compensated_frames += o.compensated;
+  sequence.frames_off += *o.shake_residual_px > kShakeOffPx;
+  sequence.residual_sum_px += *o.shake_residual_px;
+}
+
 }  // namespace
 
 RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::string& method,
@@ -97,6 +111,9 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         o.t_s = f.t_s;
         o.gt_smoke = f.smoke;
         o.smoke_contrast = f.smoke_contrast;
+        if (f.shake_px && d.frames.front().shake_px)
+          score_shake(*f.shake_px - *d.frames.front().shake_px, result.compensated_shift_px, o,
+                      seq.shake ? *seq.shake : seq.shake.emplace());
         o.alarm = cv::countNonZero(detection) > 0;
         const bool tracing = regions_csv.is_open();
         // The dilated truth, where the frame's truth is known (a mask, or no smoke) and read: to

@@ -130,6 +130,7 @@ int write_sequence(const sim::SceneRenderer& renderer, const SequenceToWrite& se
     e.mask = std::string("masks/") + name + ".png";
     e.smoke_distance_m = f.smoke_distance_m;
     if (f.smoke) e.smoke_contrast = f.smoke_contrast;
+    e.shake_px = f.shake_px;
     // Level-1 deflate with the default strategy: OpenCV's default (RLE) decodes ~4x slower, and
     // the evaluation reads every mask.
     if (!cv::imwrite((d.dir / e.image).string(), f.image, jpeg) ||

@@ -287,6 +287,7 @@ SimFrame SceneRenderer::render(double t) const {
     const double dx = 2.0 * maps::uniform(seed + 41, frame_index) - 1.0;
     const double dy = 2.0 * maps::uniform(seed + 43, frame_index) - 1.0;
     const cv::Matx23d shift(1, 0, dx, 0, 1, dy);
+    frame.shake_px = {dx, dy};
     cv::warpAffine(out, out, shift, out.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     cv::warpAffine(frame.smoke_mask, frame.smoke_mask, shift, out.size(), cv::INTER_LINEAR,
                    cv::BORDER_CONSTANT);

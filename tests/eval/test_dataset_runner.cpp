@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../detect/scenes.hpp"
 #include "expect_error.hpp"
 #include "test_support.hpp"
 #include "vigil/detect/methods.hpp"
@@ -109,6 +110,33 @@ class PlacedAlarms : public vigil::detect::Detector {
   }
 };
 
+// A mast's view shaken by a known shift per frame, px, written into the manifest (shake_px) as the
+// simulator writes it: sky above a ridge line on row 150 and textured land below (the stabiliser's
+// test scene, tests/detect/test_stabiliser.cpp), moved bilinearly by the shake, with fresh sensor
+// noise per frame.
+Dataset shaken_sequence(const fs::path& dir, const std::string& id,
+                        const std::vector<cv::Point2d>& shakes_px) {
+  Dataset d;
+  d.dir = dir;
+  d.sequence_id = id;
+  fs::create_directories(dir / "frames");
+  cv::Mat view = vigil::test::textured_background(cv::Size(480, 360));
+  view(cv::Rect(0, 0, 480, 150)).setTo(cv::Scalar(215, 200, 185));
+  for (std::size_t k = 0; k < shakes_px.size(); ++k) {
+    cv::Mat frame;
+    cv::warpAffine(view, frame, cv::Matx23d(1, 0, shakes_px[k].x, 0, 1, shakes_px[k].y),
+                   view.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    FrameEntry f;
+    f.image = "frames/" + std::to_string(k) + ".png";
+    f.t_s = double(k);
+    f.shake_px = shakes_px[k];
+    cv::imwrite((dir / f.image).string(), vigil::test::with_noise(frame, int(k)));
+    d.frames.push_back(f);
+  }
+  write_manifest(d);
+  return d;
+}
+
 }  // namespace
 
 TEST_CASE("a manifest round-trips", "[dataset]") {
@@ -124,6 +152,10 @@ TEST_CASE("a manifest round-trips", "[dataset]") {
   CHECK_FALSE(read.frames[0].smoke_contrast.has_value());
   CHECK_FALSE(read.frames[0].mask.has_value());
   CHECK_FALSE(read.source.has_value());
+  CHECK_FALSE(read.frames[0].shake_px.has_value());
+  const Dataset shaken = shaken_sequence(dir.path() / "shaken", "shaken", {{0, 0}, {0.75, -0.5}});
+  const Dataset shaken_read = load_dataset(dir.path() / "shaken");
+  CHECK(shaken_read.frames[1].shake_px.value() == cv::Point2d(0.75, -0.5));
 }
 
 TEST_CASE("bad manifests are rejected with the file and the reason", "[dataset]") {
@@ -146,6 +178,16 @@ TEST_CASE("bad manifests are rejected with the file and the reason", "[dataset]"
     j["schema"] = 7;
     std::ofstream(manifest) << j.dump();
     CHECK_THAT(error_of(s), Catch::Contains(manifest) && Catch::Contains("unknown schema 7"));
+  }
+  SECTION("a shake that is not two finite numbers") {
+    for (const char* shake : {"[1]", "[1, \"a\"]", "3", "[1, 2, 3]"}) {
+      CAPTURE(shake);
+      auto j = nlohmann::json::parse(std::ifstream(manifest));
+      j["frames"][1]["shake_px"] = nlohmann::json::parse(shake);
+      std::ofstream(manifest) << j.dump();
+      CHECK_THAT(error_of(s), Catch::Contains(manifest) &&
+                                  Catch::Contains("frames[1]: 'shake_px' must be [dx, dy]"));
+    }
   }
   SECTION("not JSON") {
     std::ofstream(manifest) << "{ nope";
@@ -247,6 +289,71 @@ TEST_CASE("the runner scores the floor detector frame by frame", "[runner]") {
   CHECK_THAT(text, Catch::Contains("| floor - standard | 1 | 0 | 1500 |"));
   CHECK_THAT(text, Catch::Contains("| floor - standard | 0.1-0.2 | 1 | 0 | 0.000 |"));
   CHECK_THAT(text, Catch::Contains("| floor - standard | 0.2 and more | 1 | 1 | 1.000 |"));
+}
+
+TEST_CASE("the report scores the mast-shake compensation against the manifest's true shake",
+          "[runner]") {
+  // Shakes of up to 1 px each way, a new one every frame (the simulator's, docs/SIMULATOR.md),
+  // and a still camera. Method 3 standard: its stabiliser aligns every frame with the first from
+  // the frame it has told a shake from a drift (two steps, frame 2) on; frame 1 stays off.
+  vigil::test::TempDir dir;
+  const std::vector<cv::Point2d> shakes = {{0.2, -0.3}, {-0.6, 0.5},  {0.9, 0.1},  {-0.4, -0.8},
+                                           {0.7, 0.6},  {-0.9, -0.2}, {0.3, 0.9},  {-0.2, -0.7},
+                                           {0.8, -0.4}, {-0.7, 0.3},  {0.1, -0.9}, {0.6, 0.8}};
+  const std::vector<Dataset> data = {
+      shaken_sequence(dir.path() / "shaken", "shaken", shakes),
+      shaken_sequence(dir.path() / "still", "still", std::vector<cv::Point2d>(6, {0.4, -0.2}))};
+  const auto run_with = [&](bool stabilise) {
+    vigil::detect::DetectorConfig config;
+    config.method = vigil::detect::Method::m3;
+    config.variant = vigil::detect::Variant::standard;
+    config.stabiliser.enabled = stabilise;
+    return run_evaluation(data, "m3", stabilise ? "standard" : "unstabilised",
+                          [&](const Dataset&) { return vigil::detect::make_detector(config, {}); },
+                          {});
+  };
+  // The true shift of each frame from the first, which an unstabilised detector reads as it is.
+  std::size_t off_unstabilised = 0;
+  double residual_unstabilised_px = 0;
+  for (const cv::Point2d s : shakes) {
+    off_unstabilised += cv::norm(s - shakes[0]) > kShakeOffPx;
+    residual_unstabilised_px += cv::norm(s - shakes[0]) / double(shakes.size());
+  }
+  REQUIRE(off_unstabilised == 11);
+
+  const RunOutcome stabilised = run_with(true), unstabilised = run_with(false);
+  REQUIRE(stabilised.sequences.size() == 2);
+  const ShakeOutcome& shaken = stabilised.sequences[0].shake.value();
+  CHECK(shaken.shaken);
+  CHECK(shaken.frames == 12);
+  CHECK(shaken.compensated_frames == 10);  // frames 2-11
+  CHECK(shaken.frames_off == 1);           // frame 1
+  CHECK(shaken.residual_sum_px / 12 < cv::norm(shakes[1] - shakes[0]) / 12 + 0.05);
+  const ShakeOutcome& still = stabilised.sequences[1].shake.value();
+  CHECK_FALSE(still.shaken);
+  CHECK(still.compensated_frames == 0);
+  CHECK(still.frames_off == 0);
+  const ShakeOutcome& raw = unstabilised.sequences[0].shake.value();
+  CHECK(raw.compensated_frames == 0);
+  CHECK(raw.frames_off == off_unstabilised);
+  CHECK(raw.residual_sum_px / 12 == Approx(residual_unstabilised_px));
+
+  write_report({stabilised, unstabilised}, dir.path() / "report");
+  const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "report/summary.json"));
+  const auto& block = summary["runs"][0]["stabiliser"];
+  CHECK(block["shaken"]["sequences"] == 1);
+  CHECK(block["shaken"]["frames_off"] == 1);
+  CHECK(block["still"]["sequences"] == 1);
+  CHECK(block["still"]["frames"] == 6);
+  CHECK(summary["runs"][1]["stabiliser"]["shaken"]["frames_off"] == 11);
+  CHECK(summary["runs"][0]["per_sequence"][0]["stabiliser"]["compensated_frames"] == 10);
+  std::ifstream tables(dir.path() / "report/tables.md");
+  const std::string text((std::istreambuf_iterator<char>(tables)), {});
+  CHECK_THAT(text, Catch::Contains("| m3 - unstabilised | 1 | 11 of 12 | 0 |"));
+  // Sequences without shake in their manifest have none to score.
+  const RunOutcome floor_run = run_evaluation({smoke_sequence(dir.path() / "plain")}, "floor",
+                                              "standard", floor_factory(), {});
+  CHECK_FALSE(floor_run.sequences[0].shake.has_value());
 }
 
 TEST_CASE("the report places the alarms and bands the sequences by distance", "[runner]") {

@@ -122,6 +122,32 @@ TEST_CASE("a distractor-only scene has no smoke pixel", "[sim]") {
   CHECK(cv::sum(diff)[0] > 1000.0);
 }
 
+TEST_CASE("a frame reports the mast shake that moved it", "[sim]") {
+  // The shaken frame is the still one moved by shake_px (what `vigil sim` writes into the
+  // manifest and `vigil eval` scores the stabiliser against, docs/DATASET.md); a still mast
+  // reports none.
+  const auto& fx = fixture();
+  sim::SceneSpec spec;
+  spec.plumes = {plume_at(2000)};
+  const sim::SceneRenderer still(fx.camera, fx.maps, fx.terrain, spec);
+  spec.distractors = {Distractor::mast_shake};
+  const sim::SceneRenderer shaking(fx.camera, fx.maps, fx.terrain, spec);
+  cv::Point2d previous;
+  for (double t : {5.0, 6.0, 20.0}) {
+    CAPTURE(t);
+    const auto f = shaking.render(t), g = still.render(t);
+    CHECK(g.shake_px == cv::Point2d());
+    CHECK(std::abs(f.shake_px.x) <= 1.0);
+    CHECK(std::abs(f.shake_px.y) <= 1.0);
+    CHECK(f.shake_px != previous);
+    previous = f.shake_px;
+    cv::Mat moved;
+    cv::warpAffine(g.image, moved, cv::Matx23d(1, 0, f.shake_px.x, 0, 1, f.shake_px.y),
+                   g.image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    CHECK(cv::countNonZero(cv::Mat(moved != f.image).reshape(1)) == 0);
+  }
+}
+
 TEST_CASE("same seed, same bytes, another seed, other bytes", "[sim]") {
   const auto& fx = fixture();
   sim::SceneSpec spec;

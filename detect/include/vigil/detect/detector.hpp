@@ -66,6 +66,10 @@ struct Region {
 
 struct FrameResult {
   std::vector<Region> regions;
+  // The shift the mast-shake compensation took out of the frame before the method read it, px
+  // (Stabiliser::apply: the frame's content at x was at x - shift in the preset's first view);
+  // zero when the frame was read as it came.
+  cv::Point2d compensated_shift_px;
 };
 
 class Detector {

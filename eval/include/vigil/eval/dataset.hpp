@@ -2,6 +2,8 @@
 // A sequence with ground truth (docs/DATASET.md): a directory with manifest.json, frames (PNG or
 // JPEG) and masks (8-bit PNG, 0 = no smoke, 255 = smoke, between = fuzzy membership).
 
+#include <opencv2/core/types.hpp>
+
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -25,6 +27,9 @@ struct FrameEntry {
   std::optional<double> smoke_distance_m;
   // The smoke's peak apparent contrast (simulated frames, docs/SIMULATOR.md); none where unknown.
   std::optional<double> smoke_contrast;
+  // The mast shake in the frame, px (simulated frames: its content moved by it, docs/DATASET.md);
+  // none where unknown.
+  std::optional<cv::Point2d> shake_px;
 };
 
 // Where the sequence was taken (none for real footage without calibration).

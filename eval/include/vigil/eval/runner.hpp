@@ -14,6 +14,11 @@
 
 namespace vigil::eval {
 
+// A frame whose input, after the mast-shake compensation, still lies more than this from the
+// sequence's first frame, px, is off (our choice: a quarter pixel moves a crisp edge of 40 grey
+// per pixel by 10 grey, several times the suite's sensor noise, docs/DATASET.md).
+inline constexpr double kShakeOffPx = 0.25;
+
 struct FrameOutcome {
   std::size_t frame = 0;
   double t_s = 0;
@@ -22,6 +27,18 @@ struct FrameOutcome {
   bool overlap = false;                  // an alarm region overlaps the (dilated) ground truth
   std::optional<double> smoke_contrast;  // the dataset's, where known (smoke frames)
   Confusion local;                       // fuzzy pixel counts
+  // Where the dataset gives the mast shake of this frame and the first: how far the detector's
+  // input still lies from the first frame, px (|the frame's shake less the first frame's - the
+  // shift the detector compensated|), and whether it compensated any.
+  std::optional<double> shake_residual_px;
+  bool compensated = false;
+};
+
+// The mast-shake compensation against the true shake, over a sequence's frames that carry it.
+struct ShakeOutcome {
+  bool shaken = false;  // some frame's shake differs from the first frame's by over kShakeOffPx
+  std::size_t frames = 0, compensated_frames = 0, frames_off = 0;  // off: kShakeOffPx
+  double residual_sum_px = 0;
 };
 
 struct SequenceOutcome {
@@ -38,6 +55,7 @@ struct SequenceOutcome {
   // source's| / the source's (where the alarm tells operators the smoke rises).
   std::vector<double> placement_errors;
   std::vector<FrameOutcome> frames;
+  std::optional<ShakeOutcome> shake;  // none when the frames carry no shake
 };
 
 struct RunOutcome {

@@ -55,6 +55,9 @@ struct SimFrame {
   // |Y with smoke - Y without| / Y without, through the haze, before gain and noise. 0 without
   // smoke.
   double smoke_contrast = 0.0;
+  // The mast shake applied to the frame, px: its content (and the mask) moved by it; zero
+  // without the mast-shake distractor.
+  cv::Point2d shake_px;
 };
 
 class SceneRenderer {
