@@ -171,12 +171,8 @@ json stabiliser_json(const RunOutcome& r) {
   std::size_t shaken_sequences = 0, still_sequences = 0;
   for (const auto& seq : r.sequences) {
     if (!seq.shake) continue;
-    ShakeOutcome& into = seq.shake->shaken ? shaken : still;
+    (seq.shake->shaken ? shaken : still) += *seq.shake;
     (seq.shake->shaken ? shaken_sequences : still_sequences) += 1;
-    into.frames += seq.shake->frames;
-    into.compensated_frames += seq.shake->compensated_frames;
-    into.frames_off += seq.shake->frames_off;
-    into.residual_sum_px += seq.shake->residual_sum_px;
   }
   if (shaken_sequences + still_sequences == 0) return nullptr;
   json shaken_json = shake_json(shaken), still_json = shake_json(still);

@@ -39,6 +39,15 @@ struct ShakeOutcome {
   bool shaken = false;  // some frame's shake differs from the first frame's by over kShakeOffPx
   std::size_t frames = 0, compensated_frames = 0, frames_off = 0;  // off: kShakeOffPx
   double residual_sum_px = 0;
+  // Pools another sequence's counts into these (shaken: either).
+  ShakeOutcome& operator+=(const ShakeOutcome& other) {
+    shaken = shaken || other.shaken;
+    frames += other.frames;
+    compensated_frames += other.compensated_frames;
+    frames_off += other.frames_off;
+    residual_sum_px += other.residual_sum_px;
+    return *this;
+  }
 };
 
 struct SequenceOutcome {
