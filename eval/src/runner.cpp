@@ -40,11 +40,10 @@ void write_region_rows(std::ostream& csv, std::size_t frame, double t_s,
 // against the shift the detector took out.
 void score_shake(cv::Point2d true_shift_px, cv::Point2d compensated_px, FrameOutcome& o,
                  ShakeOutcome& sequence) {
-  o.compensated = compensated_px != cv::Point2d();
   o.shake_residual_px = cv::norm(true_shift_px - compensated_px);
   sequence.shaken = sequence.shaken || cv::norm(true_shift_px) > kShakeOffPx;
   ++sequence.frames;
-  sequence.compensated_frames += o.compensated;
+  sequence.compensated_frames += compensated_px != cv::Point2d();
   sequence.frames_off += *o.shake_residual_px > kShakeOffPx;
   sequence.residual_sum_px += *o.shake_residual_px;
 }
@@ -78,7 +77,7 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
         out_dir = *options.report_dir / (method + "-" + variant) / d.sequence_id;
         std::filesystem::create_directories(*out_dir / "masks");
         csv.open(*out_dir / "frames.csv");
-        csv << "frame,file,t_s,gt_smoke,alarm,overlap,tp,fp,tn,fn\n";
+        csv << "frame,file,t_s,gt_smoke,alarm,overlap,tp,fp,tn,fn,shake_residual_px\n";
         if (options.region_trace) {
           regions_csv.open(*out_dir / "regions.csv");
           regions_csv
@@ -170,7 +169,9 @@ RunOutcome run_evaluation(const std::vector<Dataset>& datasets, const std::strin
                       {cv::IMWRITE_PNG_BILEVEL, 1});
           csv << k << "," << f.image << "," << f.t_s << "," << int(f.smoke) << "," << int(o.alarm)
               << "," << int(o.overlap) << "," << o.local.tp << "," << o.local.fp << ","
-              << o.local.tn << "," << o.local.fn << "\n";
+              << o.local.tn << "," << o.local.fn << ",";
+          if (o.shake_residual_px) csv << *o.shake_residual_px;
+          csv << "\n";
         }
         seq.frames.push_back(o);
       }

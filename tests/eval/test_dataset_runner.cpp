@@ -308,9 +308,11 @@ TEST_CASE("the report scores the mast-shake compensation against the manifest's 
     config.method = vigil::detect::Method::m3;
     config.variant = vigil::detect::Variant::standard;
     config.stabiliser.enabled = stabilise;
-    return run_evaluation(data, "m3", stabilise ? "standard" : "unstabilised",
-                          [&](const Dataset&) { return vigil::detect::make_detector(config, {}); },
-                          {});
+    RunOptions options;
+    options.report_dir = dir.path() / "report";
+    return run_evaluation(
+        data, "m3", stabilise ? "standard" : "unstabilised",
+        [&](const Dataset&) { return vigil::detect::make_detector(config, {}); }, options);
   };
   // The true shift of each frame from the first, which an unstabilised detector reads as it is.
   std::size_t off_unstabilised = 0;
@@ -322,6 +324,17 @@ TEST_CASE("the report scores the mast-shake compensation against the manifest's 
   REQUIRE(off_unstabilised == 11);
 
   const RunOutcome stabilised = run_with(true), unstabilised = run_with(false);
+  CHECK(unstabilised.sequences[0].frames[3].shake_residual_px.value() ==
+        Approx(cv::norm(shakes[3] - shakes[0])));
+  // frames.csv gives each frame's residual: frame 1, before the shake is told, keeps its shake.
+  std::ifstream frames_csv(dir.path() / "report/m3-standard/shaken/frames.csv");
+  std::string header, frame0, frame1;
+  std::getline(frames_csv, header);
+  std::getline(frames_csv, frame0);
+  std::getline(frames_csv, frame1);
+  CHECK_THAT(header, Catch::EndsWith(",shake_residual_px"));
+  CHECK(std::stod(frame1.substr(frame1.rfind(',') + 1)) ==
+        Approx(cv::norm(shakes[1] - shakes[0])).margin(1e-4));
   REQUIRE(stabilised.sequences.size() == 2);
   const ShakeOutcome& shaken = stabilised.sequences[0].shake.value();
   CHECK(shaken.shaken);

@@ -29,9 +29,8 @@ struct FrameOutcome {
   Confusion local;                       // fuzzy pixel counts
   // Where the dataset gives the mast shake of this frame and the first: how far the detector's
   // input still lies from the first frame, px (|the frame's shake less the first frame's - the
-  // shift the detector compensated|), and whether it compensated any.
+  // shift the detector compensated|).
   std::optional<double> shake_residual_px;
-  bool compensated = false;
 };
 
 // The mast-shake compensation against the true shake, over a sequence's frames that carry it.
