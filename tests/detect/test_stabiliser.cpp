@@ -277,6 +277,34 @@ TEST_CASE("the stabiliser measures with one window where only one has texture", 
   }
 }
 
+TEST_CASE("the stabiliser: two windows whose measures differ by 0.15 px still agree",
+          "[detect][stab]") {
+  // A hazy view with two textured patches of land, the second measuring 0.15 px more than the
+  // first (as two windows' estimates differ on the far, faint texture of a real view: seed 78's
+  // clear22, docs/EVALUATION.md, forty-fourth pass). Within 0.1 px they never agreed and the
+  // view was never compensated; now the shift is their mean, within 0.1 px of the shake.
+  cv::Mat view(kSize, CV_8UC3, cv::Scalar(150, 160, 150));
+  const cv::Rect near_patch(60, 250, 60, 60), far_patch(340, 250, 60, 60);
+  vigil::test::textured_background(near_patch.size(), 7).copyTo(view(near_patch));
+  vigil::test::textured_background(far_patch.size(), 11).copyTo(view(far_patch));
+  // The far patch with its edges, moved within the flat haze around it.
+  const cv::Rect around_far(far_patch.x - 20, far_patch.y - 20, 100, 100);
+  cv::Mat biased = view.clone();
+  shifted(view(around_far), 0.15, 0).copyTo(biased(around_far));
+  Stabiliser stabiliser;
+  cv::Mat out;
+  stabiliser.apply(vigil::test::with_noise(view, 0), 0, out);
+  for (int k = 1; k <= 8; ++k) {
+    CAPTURE(k);
+    const double dx = k % 2 ? 0.7 : -0.6, dy = k % 3 ? -0.5 : 0.8;
+    const auto compensated =
+        stabiliser.apply(vigil::test::with_noise(shifted(biased, dx, dy), k), k, out);
+    REQUIRE(compensated.has_value() == (k >= 2));
+    CHECK(stabiliser.last_shift_px().x == Approx(dx + 0.075).margin(0.05));
+    CHECK(stabiliser.last_shift_px().y == Approx(dy).margin(0.05));
+  }
+}
+
 TEST_CASE("the stabiliser's renewed reference keeps the first frame's alignment",
           "[detect][stab]") {
   // A shake about a 1.5-px offset, over several reference periods: every frame is still

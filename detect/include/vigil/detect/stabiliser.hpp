@@ -40,9 +40,12 @@ struct StabiliserParams {
   // window chosen where fewer were; a window out of the group 3 measured frames in a row is no
   // longer asked (our choice). A view with one textured window is measured by it alone (the
   // real tile's, where it is within 0.05 px of the true shake), and its shift still has to jump
-  // as a shake does; until the forty-second pass such a view was never compensated.
+  // as a shake does; until the forty-second pass such a view was never compensated. Two windows
+  // on the faint texture of far land measure one shake up to ~0.15 px apart: within 0.1 px
+  // (until the forty-fourth pass) they did not agree, and such a view went uncompensated
+  // (docs/EVALUATION.md, forty-fourth pass).
   int windows_agreeing = 2;
-  double agreement_px = 0.1;
+  double agreement_px = 0.2;
   // Only a shaking mast is compensated: the measured shift must jump from frame to frame by
   // this much, px RMS about its mean step, over the last 8 frames. A view whose measured shift
   // creeps steadily is one whose windows hold drifting clouds or shadows (a mast does not creep
