@@ -282,15 +282,15 @@ TEST_CASE("the stabiliser: two windows whose measures differ by 0.15 px still ag
   // A hazy view with two textured patches of land, the second measuring 0.15 px more than the
   // first (as two windows' estimates differ on the far, faint texture of a real view: seed 78's
   // clear22, docs/EVALUATION.md, forty-fourth pass). Within 0.1 px they never agreed and the
-  // view was never compensated; now the shift is their mean, within 0.1 px of the shake.
+  // view was never compensated; now the shift is their mean: the shake plus half the 0.15 px.
   cv::Mat view(kSize, CV_8UC3, cv::Scalar(150, 160, 150));
-  const cv::Rect near_patch(60, 250, 60, 60), far_patch(340, 250, 60, 60);
-  vigil::test::textured_background(near_patch.size(), 7).copyTo(view(near_patch));
-  vigil::test::textured_background(far_patch.size(), 11).copyTo(view(far_patch));
-  // The far patch with its edges, moved within the flat haze around it.
-  const cv::Rect around_far(far_patch.x - 20, far_patch.y - 20, 100, 100);
+  const cv::Rect first_patch(60, 250, 60, 60), second_patch(340, 250, 60, 60);
+  vigil::test::textured_background(first_patch.size(), 7).copyTo(view(first_patch));
+  vigil::test::textured_background(second_patch.size(), 11).copyTo(view(second_patch));
+  // The second patch with its edges, moved within the flat haze around it.
+  const cv::Rect around_second(second_patch.x - 20, second_patch.y - 20, 100, 100);
   cv::Mat biased = view.clone();
-  shifted(view(around_far), 0.15, 0).copyTo(biased(around_far));
+  shifted(view(around_second), 0.15, 0).copyTo(biased(around_second));
   Stabiliser stabiliser;
   cv::Mat out;
   stabiliser.apply(vigil::test::with_noise(view, 0), 0, out);
