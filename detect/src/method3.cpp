@@ -218,7 +218,11 @@ struct Method3Params {
   // the ring as it spreads. Chosen by the sweep (docs/EVALUATION.md): 0.1, 0.15 and 0.2 tie,
   // and we keep the middle. Pooled over seeds 1-4, at 2 confirming frames, the false-alarm
   // frames of the standard variant fall from 50 to 11 and those of the adaptive one from 61 to
-  // 16, not one smoke frame lost; at 1 frame the standard variant's fall from 164 to 39.
+  // 16, not one smoke frame lost; at 1 frame the standard variant's fall from 164 to 39. 0.1
+  // again over ten sets (forty-fifth pass): it stops the adaptive variant's far patches at the
+  // edges of leaving cloud shadows, raised at 0.13-0.145, and plumes raised in the same band
+  // (seed 80's smoke08 at 0.144): pooled cd 0.795 -> 0.788 at fa 0.0087 -> 0.0038, MCC a tie;
+  // not kept.
   double surround_lift_ratio_max = 0.15;
   // A plume fills what it grows into: an alarm is not raised while the share of its box that
   // the region fills is below this fraction of what it was dynamics_steps - 1 observations
