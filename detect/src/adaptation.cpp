@@ -14,10 +14,6 @@
 namespace vigil::detect {
 namespace {
 
-bool has_ground(std::uint8_t c) {
-  return c == pixel_class::terrain || c == pixel_class::water;
-}
-
 std::string at(int u, int v) {
   return " at pixel (" + std::to_string(u) + "," + std::to_string(v) + ")";
 }

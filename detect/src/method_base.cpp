@@ -119,6 +119,7 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
         measure_region(maps_, r, parameter_maps_.crest_near_side, params.water_foot_lift_max_m);
   }
   if (params.sky_piece_measure > 0) measure_sky_pieces(out.regions, is_measured);
+  measure_on_skyline(maps_, out.regions, is_measured, int(params.skyline_foot_gap_px));
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     Region& r = out.regions[i];
     Track& track = *tracks[i];

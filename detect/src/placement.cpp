@@ -1,5 +1,7 @@
 #include "vigil/detect/placement.hpp"
 
+#include "vigil/detect/image_ops.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -85,6 +87,36 @@ void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measure
     sky.ground_distance_m = piece.ground_distance_m;
     sky.lat_deg = piece.lat_deg;
     sky.lon_deg = piece.lon_deg;
+    measured[i] = true;
+  }
+}
+
+void measure_on_skyline(const SceneMaps& maps, std::vector<Region>& regions,
+                        std::vector<bool>& measured, int gap_px) {
+  if (maps.empty() || gap_px <= 0) return;
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    if (measured[i]) continue;
+    Region& r = regions[i];
+    std::optional<cv::Point> skyline;  // the terrain pixel of the smallest coverage found
+    any_column_foot(r.mask, [&](int x, int y) {
+      const int u = r.bbox.x + x;
+      const int last_v = std::min(r.bbox.y + y + gap_px, maps.pixel_class.rows - 1);
+      for (int v = r.bbox.y + y + 1; v <= last_v; ++v) {
+        const std::uint8_t c = maps.pixel_class(v, u);
+        if (c == pixel_class::terrain &&
+            (!skyline || maps.coverage_m2(v, u) < maps.coverage_m2(skyline->y, skyline->x)))
+          skyline = cv::Point(u, v);
+        if (has_ground(c)) break;  // the first ground below, land or water
+      }
+      return false;  // every column
+    });
+    if (!skyline) continue;
+    const double coverage_m2 = maps.coverage_m2(skyline->y, skyline->x);
+    r.area_min_m2 = r.area_sum_m2 = coverage_m2 * r.pixel_count;
+    r.distance_min_m = r.distance_median_m = maps.distance_m(skyline->y, skyline->x);
+    r.mean_fri = r.foot_fri = maps.fri.empty() ? 0.0 : double(maps.fri(skyline->y, skyline->x));
+    r.foot_coverage_m2 = coverage_m2;
+    set_ground_point(maps, *skyline, r);
     measured[i] = true;
   }
 }

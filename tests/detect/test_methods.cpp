@@ -997,9 +997,10 @@ struct Leaning {
   int body_alarm_frames = 0;
   int alarm_ground_row = -1;
 };
-Leaning run_leaning(double sky_piece_measure) {
+Leaning run_leaning(double sky_piece_measure, double skyline_foot_gap_px = 0.0) {
   DetectorConfig c = m1_with_min_area_alone();
   c.adaptation_params.sky_piece_measure = sky_piece_measure;
+  c.adaptation_params.skyline_foot_gap_px = skyline_foot_gap_px;
   // 0.1 m^2 per pixel: the base, segmented with its feathered edge to about 200 px, measures
   // under 30 m^2, the body (300-800 px) over it.
   SceneMaps maps = flat_maps(kSize, 0.1);
@@ -1041,6 +1042,18 @@ TEST_CASE("adaptive variants: a plume's body against the sky is measured at its 
   const Leaning joined = run_leaning(1.0);
   CHECK(joined.body_alarm_frames >= 20);
   CHECK(joined.alarm_ground_row >= kSkylineRow);
+}
+
+TEST_CASE("adaptive variants: a plume's body on the skyline is measured at the skyline",
+          "[detect][adaptive]") {
+  // The body's foot lies within 8 px above the skyline: with no piece's measure it is counted
+  // at the skyline's coverage (0.1 m^2, its 300-800 px over 30 m^2) and alarms, located on the
+  // skyline, not on the base below it (which alone is under 30 m^2 and raises none).
+  const Leaning on_skyline = run_leaning(0.0, 8.0);
+  CHECK(on_skyline.body_alarm_frames >= 20);
+  CHECK(on_skyline.alarm_ground_row == kSkylineRow);
+  // With a gap shorter than the body's lift above the skyline, nothing, as without the rule.
+  CHECK(run_leaning(0.0, 1.0).body_alarm_frames == 0);
 }
 
 TEST_CASE("adaptive variants: the 30 m^2 rule raises an alarm, it does not release it",

@@ -162,3 +162,60 @@ TEST_CASE("a region against the sky is measured as the piece of plume below it",
     CHECK_FALSE(lake_measured[0]);
   }
 }
+
+TEST_CASE("a region against the sky standing on the skyline is measured at the skyline",
+          "[detect]") {
+  // Sky above row 40, the near ridge (600 m, 0.2 m^2 per pixel) below it; one column of the
+  // ridge nearer (0.1 m^2: its smallest coverage is the one taken).
+  SceneMaps maps = ridge_maps();
+  maps.pixel_class(cv::Rect(0, 0, 96, 40)).setTo(pixel_class::sky);
+  maps.coverage_m2(40, 14) = 0.1f;
+  maps.distance_m(40, 14) = 420.0f;
+  maps.fri(40, 14) = 0.8f;
+  const auto sky_region = [](cv::Rect box) {
+    Region r;
+    r.bbox = box;
+    r.mask = cv::Mat1b(box.size(), 255);
+    r.pixel_count = box.area();
+    return r;
+  };
+  // Rows 26-35: its foot 4 px above the skyline, no piece below it.
+  std::vector<Region> regions = {sky_region({10, 26, 6, 10})};
+  REQUIRE_FALSE(measure_region(maps, regions[0]));
+  std::vector<bool> is_measured = {false};
+  measure_on_skyline(maps, regions, is_measured, 8);
+  REQUIRE(is_measured[0]);
+  CHECK(regions[0].area_min_m2 == Approx(0.1 * 60));
+  CHECK(regions[0].distance_median_m == 420);
+  CHECK(regions[0].foot_fri == Approx(0.8));
+  CHECK(regions[0].foot_coverage_m2 == Approx(0.1));
+  CHECK(regions[0].ground_px.value() == cv::Point(14, 40));
+  CHECK(regions[0].lat_deg.value() == Approx(45.0 + 40 * 1e-4));
+  CHECK_FALSE(regions[0].foot_on_land);  // its own foot is in the sky
+
+  SECTION("not when the skyline lies farther below than the gap, nor with the gap 0") {
+    std::vector<Region> high = {sky_region({10, 20, 6, 10})};  // rows 20-29: 10 px above
+    std::vector<bool> high_measured = {false};
+    measure_on_skyline(maps, high, high_measured, 8);
+    CHECK_FALSE(high_measured[0]);
+    CHECK(high[0].area_min_m2 == 0);
+    std::vector<bool> off = {false};
+    measure_on_skyline(maps, regions, off, 0);
+    CHECK_FALSE(off[0]);
+  }
+  SECTION("not over water: a lake's far shore is no skyline a fire rises behind") {
+    SceneMaps lake = maps;
+    lake.pixel_class(cv::Rect(0, 40, 96, 20)).setTo(pixel_class::water);
+    std::vector<Region> over_lake = {sky_region({10, 26, 6, 10})};
+    std::vector<bool> lake_measured = {false};
+    measure_on_skyline(lake, over_lake, lake_measured, 8);
+    CHECK_FALSE(lake_measured[0]);
+  }
+  SECTION("a region measured already keeps its own measure") {
+    std::vector<Region> own = {measured(maps, {12, 40, 5, 9})};
+    const double own_area_m2 = own[0].area_min_m2;
+    std::vector<bool> own_measured = {true};
+    measure_on_skyline(maps, own, own_measured, 8);
+    CHECK(own[0].area_min_m2 == own_area_m2);
+  }
+}

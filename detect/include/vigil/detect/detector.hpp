@@ -17,6 +17,10 @@ namespace vigil::detect {
 namespace pixel_class {
 inline constexpr std::uint8_t terrain = 0, sky = 1, beyond = 2, water = 3;
 }  // namespace pixel_class
+// Whether a pixel of class c shows ground (a ground point: terrain or water).
+inline bool has_ground(std::uint8_t c) {
+  return c == pixel_class::terrain || c == pixel_class::water;
+}
 
 // Per-pixel maps of the preset the frames come from (all optional: empty Mats when unknown).
 struct SceneMaps {

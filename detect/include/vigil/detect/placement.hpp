@@ -37,6 +37,18 @@ bool mostly_water(const Region& region);
 // true. Only measured regions lend: a measure is not passed on.
 void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured);
 
+// A region with no ground pixel that the sky pieces left unmeasured (measured[i] false) and that
+// stands on the skyline - below some column's lowest region pixel, within gap_px down through
+// sky, lies terrain - is smoke rising from that skyline or from behind it (a nearer plume shows
+// its base against the terrain in front, unless the background has learnt it), so it is
+// measured at the skyline: at the terrain pixel of the smallest coverage among its columns', its
+// area is its pixel count at that coverage (conservative, as §5's min coverage, for smoke at the
+// skyline or behind it), and its distances, risk, foot risk and ground point are that pixel's
+// (foot_on_land stays false, as for a sky piece). Its measured[i] turns true. gap_px 0: none is
+// measured.
+void measure_on_skyline(const SceneMaps& maps, std::vector<Region>& regions,
+                        std::vector<bool>& measured, int gap_px);
+
 // A plume seen in front of terrain far behind it is often segmented in pieces, and its base
 // fades from the foreground as the background learns it; the region's own lowest pixel then
 // shows the terrain behind the smoke (a 0.5 km plume's piece "at 14 km"). Three corrections, in
