@@ -167,11 +167,11 @@ struct AdaptationParams {
   double sky_piece_measure = 1.0;
   // A region with no ground pixel and no piece below it that stands on the skyline, terrain
   // within this many pixels below some column's lowest pixel (down through sky), is smoke
-  // rising from behind it, and is measured at the skyline (measure_on_skyline, placement.hpp;
-  // our choice, forty-fifth pass, docs/EVALUATION.md; 0 = such a region has no area and no risk
-  // and fails the rules, as until then). Seed 85's smoke13, 1.1 km away, is segmented against
-  // the sky alone once it has risen: Method 1 adaptive found it in no frame (standard 88), with
-  // this in 93. 8 px: the skyline's pixels are where the threshold is not lowered
+  // rising from it or from behind it, and is measured at the skyline (measure_on_skyline,
+  // placement.hpp; our choice, forty-fifth pass, docs/EVALUATION.md; 0 = such a region has no area
+  // and no risk and fails the rules, as until then). Seed 85's smoke13, 1.1 km away, is segmented
+  // against the sky alone once it has risen: Method 1 adaptive found it in no frame (standard 88),
+  // with this in 93. 8 px: the skyline's pixels are where the threshold is not lowered
   // (edge_radius_px) and a faint plume's lowest pixels above it are often not segmented; on
   // seed 85's two such plumes 3 px found one, 8 and 24 px both.
   double skyline_foot_gap_px = 8.0;
