@@ -29,6 +29,25 @@ cv::Point onto_land(const SceneMaps& maps, cv::Point p) {
   return land_below_water(maps, p, kPlumePieceGapPx).value_or(p);
 }
 
+// Measures a region with no ground pixel as smoke standing where lender stands: its area at
+// coverage_m2 per pixel, the lender's distances, risk, foot risk and ground point. Not the
+// lender's foot_on_land: the region's own foot is in the sky, and a track counts the frames its
+// region stands on land (Track::stood_on_land) to keep that land's risk wherever it goes. Lent,
+// it let clouds above a band of change on a near meadow settle on the land in 20 frames and pass
+// Method 3's sky context (seed 51's clear17, docs/EVALUATION.md).
+void take_measure(const Region& lender, double coverage_m2, Region& sky) {
+  sky.area_min_m2 = sky.area_sum_m2 = coverage_m2 * sky.pixel_count;
+  sky.distance_min_m = lender.distance_min_m;
+  sky.distance_median_m = lender.distance_median_m;
+  sky.mean_fri = lender.mean_fri;
+  sky.foot_fri = lender.foot_fri;
+  sky.foot_coverage_m2 = std::min(lender.foot_coverage_m2, coverage_m2);
+  sky.ground_px = lender.ground_px;
+  sky.ground_distance_m = lender.ground_distance_m;
+  sky.lat_deg = lender.lat_deg;
+  sky.lon_deg = lender.lon_deg;
+}
+
 }  // namespace
 
 std::optional<cv::Point> land_below_water(const SceneMaps& maps, cv::Point p, int reach_px) {
@@ -71,22 +90,7 @@ void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measure
     }
     if (!below) continue;
     const Region& piece = regions[*below];
-    Region& sky = regions[i];
-    const double coverage_m2 = piece.area_min_m2 / piece.pixel_count;
-    sky.area_min_m2 = sky.area_sum_m2 = coverage_m2 * sky.pixel_count;
-    sky.distance_min_m = piece.distance_min_m;
-    sky.distance_median_m = piece.distance_median_m;
-    sky.mean_fri = piece.mean_fri;
-    sky.foot_fri = piece.foot_fri;
-    // Not the piece's foot_on_land: the region's own foot is in the sky, and a track counts the
-    // frames its region stands on land (Track::stood_on_land) to keep that land's risk wherever
-    // it goes. Lent, it let clouds above a band of change on a near meadow settle on the land
-    // in 20 frames and pass Method 3's sky context (seed 51's clear17, docs/EVALUATION.md).
-    sky.foot_coverage_m2 = std::min(piece.foot_coverage_m2, coverage_m2);
-    sky.ground_px = piece.ground_px;
-    sky.ground_distance_m = piece.ground_distance_m;
-    sky.lat_deg = piece.lat_deg;
-    sky.lon_deg = piece.lon_deg;
+    take_measure(piece, piece.area_min_m2 / piece.pixel_count, regions[i]);
     measured[i] = true;
   }
 }
@@ -111,12 +115,14 @@ void measure_on_skyline(const SceneMaps& maps, std::vector<Region>& regions,
       return false;  // every column
     });
     if (!skyline) continue;
-    const double coverage_m2 = maps.coverage_m2(skyline->y, skyline->x);
-    r.area_min_m2 = r.area_sum_m2 = coverage_m2 * r.pixel_count;
-    r.distance_min_m = r.distance_median_m = maps.distance_m(skyline->y, skyline->x);
-    r.mean_fri = r.foot_fri = maps.fri.empty() ? 0.0 : double(maps.fri(skyline->y, skyline->x));
-    r.foot_coverage_m2 = coverage_m2;
-    set_ground_point(maps, *skyline, r);
+    // The skyline's pixel as a region of one, to lend its measure.
+    Region ground;
+    ground.foot_coverage_m2 = maps.coverage_m2(skyline->y, skyline->x);
+    ground.distance_min_m = ground.distance_median_m = maps.distance_m(skyline->y, skyline->x);
+    ground.mean_fri = ground.foot_fri =
+        maps.fri.empty() ? 0.0 : double(maps.fri(skyline->y, skyline->x));
+    set_ground_point(maps, *skyline, ground);
+    take_measure(ground, ground.foot_coverage_m2, r);
     measured[i] = true;
   }
 }

@@ -26,11 +26,17 @@ SceneMaps ridge_maps() {
   return m;
 }
 
-Region measured(const SceneMaps& maps, cv::Rect box) {
+// A region filling box, not measured.
+Region filled(cv::Rect box) {
   Region r;
   r.bbox = box;
   r.mask = cv::Mat1b(box.size(), 255);
   r.pixel_count = box.area();
+  return r;
+}
+
+Region measured(const SceneMaps& maps, cv::Rect box) {
+  Region r = filled(box);
   REQUIRE(measure_region(maps, r));
   return r;
 }
@@ -172,15 +178,8 @@ TEST_CASE("a region against the sky standing on the skyline is measured at the s
   maps.coverage_m2(40, 14) = 0.1f;
   maps.distance_m(40, 14) = 420.0f;
   maps.fri(40, 14) = 0.8f;
-  const auto sky_region = [](cv::Rect box) {
-    Region r;
-    r.bbox = box;
-    r.mask = cv::Mat1b(box.size(), 255);
-    r.pixel_count = box.area();
-    return r;
-  };
   // Rows 26-35: its foot 4 px above the skyline, no piece below it.
-  std::vector<Region> regions = {sky_region({10, 26, 6, 10})};
+  std::vector<Region> regions = {filled({10, 26, 6, 10})};
   REQUIRE_FALSE(measure_region(maps, regions[0]));
   std::vector<bool> is_measured = {false};
   measure_on_skyline(maps, regions, is_measured, 8);
@@ -194,7 +193,7 @@ TEST_CASE("a region against the sky standing on the skyline is measured at the s
   CHECK_FALSE(regions[0].foot_on_land);  // its own foot is in the sky
 
   SECTION("not when the skyline lies farther below than the gap, nor with the gap 0") {
-    std::vector<Region> high = {sky_region({10, 20, 6, 10})};  // rows 20-29: 10 px above
+    std::vector<Region> high = {filled({10, 20, 6, 10})};  // rows 20-29: 10 px above
     std::vector<bool> high_measured = {false};
     measure_on_skyline(maps, high, high_measured, 8);
     CHECK_FALSE(high_measured[0]);
@@ -206,7 +205,7 @@ TEST_CASE("a region against the sky standing on the skyline is measured at the s
   SECTION("not over water: a lake's far shore is no skyline a fire rises behind") {
     SceneMaps lake = maps;
     lake.pixel_class(cv::Rect(0, 40, 96, 20)).setTo(pixel_class::water);
-    std::vector<Region> over_lake = {sky_region({10, 26, 6, 10})};
+    std::vector<Region> over_lake = {filled({10, 26, 6, 10})};
     std::vector<bool> lake_measured = {false};
     measure_on_skyline(lake, over_lake, lake_measured, 8);
     CHECK_FALSE(lake_measured[0]);
