@@ -118,8 +118,11 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     is_measured[i] =
         measure_region(maps_, r, parameter_maps_.crest_near_side, params.water_foot_lift_max_m);
   }
-  if (params.sky_piece_measure > 0) measure_sky_pieces(out.regions, is_measured);
+  std::vector<std::optional<std::size_t>> lender(candidates.size());
+  if (params.sky_piece_measure > 0) lender = measure_sky_pieces(out.regions, is_measured);
   measure_on_skyline(maps_, out.regions, is_measured, int(params.skyline_foot_gap_px));
+  const std::vector<double> plume_area_m2 =
+      params.plume_piece_area > 0 ? plume_areas_m2(out.regions, lender) : std::vector<double>{};
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     Region& r = out.regions[i];
     Track& track = *tracks[i];
@@ -148,10 +151,12 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // unless it took the measure of the piece of plume below it (measure_sky_pieces).
     if (on.min_area) {
       // The track's largest area so far (AdaptationParams::min_area_of_track): smoke does not
-      // shrink while it is being confirmed, its segmented region does.
-      if (measured) track.largest_area_m2 = std::max(track.largest_area_m2, r.area_min_m2);
+      // shrink while it is being confirmed, its segmented region does. A base and the sky
+      // pieces that took its measure count as one plume (AdaptationParams::plume_piece_area).
+      const double area_m2 = plume_area_m2.empty() ? r.area_min_m2 : plume_area_m2[i];
+      if (measured) track.largest_area_m2 = std::max(track.largest_area_m2, area_m2);
       const double largest_m2 = params.min_area_of_track > 0 ? track.largest_area_m2 : 0.0;
-      const bool ok = measured && passes_min_area(r, largest_m2);
+      const bool ok = measured && passes_min_area(r, std::max(largest_m2, area_m2));
       r.stages_passed |= ok ? stage::min_area : 0;
       rules &= ok;
     }

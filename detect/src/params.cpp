@@ -49,6 +49,7 @@ ParamTable AdaptationParams::table() {
   t.add("candidate_floor_px", &candidate_floor_px);
   t.add("min_area_of_track", &min_area_of_track);
   t.add("sky_piece_measure", &sky_piece_measure);
+  t.add("plume_piece_area", &plume_piece_area);
   t.add("skyline_foot_gap_px", &skyline_foot_gap_px);
   t.add("water_foot_lift_max_m", &water_foot_lift_max_m);
   t.add("growth_window_s", &growth_window_s);

@@ -74,8 +74,10 @@ void set_ground_point(const SceneMaps& maps, cv::Point p, Region& region) {
   }
 }
 
-void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured) {
+std::vector<std::optional<std::size_t>> measure_sky_pieces(std::vector<Region>& regions,
+                                                           std::vector<bool>& measured) {
   const std::vector<bool> own = measured;  // lenders: regions measured from their own pixels
+  std::vector<std::optional<std::size_t>> lender(regions.size());
   for (std::size_t i = 0; i < regions.size(); ++i) {
     if (own[i]) continue;
     const cv::Rect& box = regions[i].bbox;
@@ -92,7 +94,20 @@ void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measure
     const Region& piece = regions[*below];
     take_measure(piece, piece.area_min_m2 / piece.pixel_count, regions[i]);
     measured[i] = true;
+    lender[i] = below;
   }
+  return lender;
+}
+
+std::vector<double> plume_areas_m2(const std::vector<Region>& regions,
+                                   const std::vector<std::optional<std::size_t>>& lender) {
+  std::vector<double> base_total_m2(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i)
+    base_total_m2[lender[i].value_or(i)] += regions[i].area_min_m2;
+  std::vector<double> area_m2(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i)
+    area_m2[i] = base_total_m2[lender[i].value_or(i)];
+  return area_m2;
 }
 
 void measure_on_skyline(const SceneMaps& maps, std::vector<Region>& regions,

@@ -991,16 +991,19 @@ namespace {
 // A plume leaning over a skyline (row kSkylineRow; sky above it in the maps), segmented in two:
 // a base disc of 6 px on the land below and, 12 rows above it, a body against the sky growing
 // to 14 px. Per run of a Method 1 adaptive detector with the min-area rule alone: the frames
-// with an alarm on the body, and the lowest ground row an alarm region had.
+// with an alarm on the body and on the base, and the lowest ground row an alarm region had.
 constexpr int kSkylineRow = 140;
 struct Leaning {
   int body_alarm_frames = 0;
+  int base_alarm_frames = 0;
   int alarm_ground_row = -1;
 };
-Leaning run_leaning(double sky_piece_measure, double skyline_foot_gap_px = 0.0) {
+Leaning run_leaning(double sky_piece_measure, double skyline_foot_gap_px = 0.0,
+                    double plume_piece_area = 1.0) {
   DetectorConfig c = m1_with_min_area_alone();
   c.adaptation_params.sky_piece_measure = sky_piece_measure;
   c.adaptation_params.skyline_foot_gap_px = skyline_foot_gap_px;
+  c.adaptation_params.plume_piece_area = plume_piece_area;
   // 0.1 m^2 per pixel: the base, segmented with its feathered edge to about 200 px, measures
   // under 30 m^2, the body (300-800 px) over it.
   SceneMaps maps = flat_maps(kSize, 0.1);
@@ -1022,6 +1025,7 @@ Leaning run_leaning(double sky_piece_measure, double skyline_foot_gap_px = 0.0) 
     for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions) {
       if (!r.alarm) continue;
       out.body_alarm_frames += r.bbox.contains(body);
+      out.base_alarm_frames += r.bbox.contains(base);
       if (r.ground_px) out.alarm_ground_row = std::max(out.alarm_ground_row, r.ground_px->y);
     }
   }
@@ -1042,6 +1046,9 @@ TEST_CASE("adaptive variants: a plume's body against the sky is measured at its 
   const Leaning joined = run_leaning(1.0);
   CHECK(joined.body_alarm_frames >= 20);
   CHECK(joined.alarm_ground_row >= kSkylineRow);
+  // And the base, under 30 m^2 alone, passes the rule as part of one plume with the body.
+  CHECK(joined.base_alarm_frames >= 20);
+  CHECK(run_leaning(1.0, 0.0, 0.0).base_alarm_frames == 0);
 }
 
 TEST_CASE("adaptive variants: a plume's body on the skyline is measured at the skyline",

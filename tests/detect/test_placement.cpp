@@ -132,8 +132,10 @@ TEST_CASE("a region against the sky is measured as the piece of plume below it",
   const Region base = measured(maps, {12, 40, 5, 9});  // rows 40-48, 11 rows below
   std::vector<Region> regions = {body, base};
   std::vector<bool> is_measured = {false, true};
-  measure_sky_pieces(regions, is_measured);
+  const auto lender = measure_sky_pieces(regions, is_measured);
   CHECK(is_measured[0]);
+  CHECK(lender[0] == std::optional<std::size_t>(1));
+  CHECK_FALSE(lender[1].has_value());
   CHECK(regions[0].area_min_m2 == Approx(0.2 * 60));
   CHECK(regions[0].distance_median_m == 600);
   CHECK(regions[0].foot_fri == Approx(0.6));
@@ -145,6 +147,10 @@ TEST_CASE("a region against the sky is measured as the piece of plume below it",
   CHECK(regions[0].ground_px.value() == base.ground_px.value());
   CHECK(regions[0].lat_deg.value() == Approx(45.0 + 48 * 1e-4));
   CHECK(regions[1].area_min_m2 == Approx(0.2 * 45));  // the lender keeps its own
+  // For the 30 m^2 rule the two are one plume: 105 px at the base's 0.2 m^2, in both.
+  const std::vector<double> plume_m2 = plume_areas_m2(regions, lender);
+  CHECK(plume_m2[0] == Approx(0.2 * 105));
+  CHECK(plume_m2[1] == Approx(0.2 * 105));
 
   SECTION("not from a region too far below or beside it, nor from another sky region") {
     Region other_sky = body;
@@ -154,10 +160,14 @@ TEST_CASE("a region against the sky is measured as the piece of plume below it",
     std::vector<Region> apart = {body, measured(maps, {12, 60, 5, 9}),
                                  measured(maps, {50, 40, 5, 9}), other_sky};
     std::vector<bool> apart_measured = {false, true, true, false};
-    measure_sky_pieces(apart, apart_measured);
+    const auto apart_lender = measure_sky_pieces(apart, apart_measured);
     CHECK_FALSE(apart_measured[0]);
     CHECK_FALSE(apart_measured[3]);
     CHECK(apart[0].area_min_m2 == 0);
+    // Each counts its own area alone.
+    const std::vector<double> apart_m2 = plume_areas_m2(apart, apart_lender);
+    for (std::size_t i = 0; i < apart.size(); ++i)
+      CHECK(apart_m2[i] == apart[i].area_min_m2);
   }
   SECTION("not from glitter on water") {
     SceneMaps lake = maps;

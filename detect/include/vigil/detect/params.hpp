@@ -165,6 +165,14 @@ struct AdaptationParams {
   // 0.9 km away: a base of 60-75 px of 0.4 m^2 (24-29 m^2) under a body of up to 300 px;
   // Method 3 adaptive found it in no frame (standard 69).
   double sky_piece_measure = 1.0;
+  // With the min-area rule, a piece that lends its measure to the sky pieces standing on it and
+  // those pieces count as one plume: each reads the sum of their areas, §5's min coverage times
+  // the pixel count over their union (plume_areas_m2, placement.hpp; our choice, forty-sixth
+  // pass, docs/EVALUATION.md; 0 = each its own area, as until then). The segmentation splits a
+  // near plume at the skyline, and the base alone can stay under 30 m^2 while the body is over
+  // it: seed 85's smoke01, 1.1 km away, a base of 9-33 px at 0.5 m^2 (5-17 m^2) under a body of
+  // 60-180 px; Method 1 adaptive raised its first alarm at frame 54 (standard 29), with this 40.
+  double plume_piece_area = 1.0;
   // A region with no ground pixel and no piece below it that stands on the skyline, terrain
   // within this many pixels below some column's lowest pixel (down through sky), is smoke
   // rising from it or from behind it, and is measured at the skyline (measure_on_skyline,

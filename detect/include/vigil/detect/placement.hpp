@@ -34,8 +34,17 @@ bool mostly_water(const Region& region);
 // ground point (not the piece's standing on land: foot_on_land stays false), and its area is its
 // pixel count at the piece's conservative coverage per pixel (§5's min coverage, at which
 // measure_region counts a plume's sky pixels when both lie in one region). Its measured[i] turns
-// true. Only measured regions lend: a measure is not passed on.
-void measure_sky_pieces(std::vector<Region>& regions, std::vector<bool>& measured);
+// true. Only measured regions lend: a measure is not passed on. Returns each region's lender
+// (nullopt for a region that took no measure).
+std::vector<std::optional<std::size_t>> measure_sky_pieces(std::vector<Region>& regions,
+                                                           std::vector<bool>& measured);
+
+// The §5 area of the plume each region belongs to: a piece that lent its measure and the sky
+// pieces that took it are one plume split by the segmentation, and each counts all of their
+// areas (area_min_m2, all at the piece's min coverage per pixel, so the sum is §5's
+// min coverage x pixel count over their union). A region in no such plume counts its own.
+std::vector<double> plume_areas_m2(const std::vector<Region>& regions,
+                                   const std::vector<std::optional<std::size_t>>& lender);
 
 // A region with no ground pixel that the sky pieces left unmeasured (measured[i] false) and that
 // stands on the skyline - below some column's lowest region pixel, within gap_px down through
