@@ -42,6 +42,16 @@ struct Method1Params {
   // variant pooled over seeds 1-4 (docs/EVALUATION.md; A.1 suggests ~5 at 1 fps; seed 1 alone
   // chose 3, which on the four seeds raises half again as many false alarms).
   double vote_min = 4;
+  // In the adaptive variant, a raised alarm is kept on a vote of this while its region still
+  // passes the §5 rules it applies (Verdict::keep_on_rules; our choice, forty-sixth pass,
+  // docs/EVALUATION.md; 0 = on vote_min, as the standard variant keeps it). A lasting plume's
+  // clues fade as the background learns its body: its vote falls to 3 in frame after frame (the
+  // chroma drop or convexity lost), and ten such frames in a row released the alarm while the
+  // smoke was still there. A hysteresis, as a detector's keeping threshold below its raising
+  // one; without the maps' rules it would keep the standard variant's false alarms as long
+  // (every rendered set with it on in both variants: standard cd 0.337 -> 0.354 at fa 0.054 ->
+  // 0.087 over seeds 1-8 and 85-88, MCC 0.342 -> 0.310).
+  double keep_vote_min = 3;
   // And a veto: the region must lighten what lies behind it by more than this on average (grey
   // levels), as Method 3's land regions must (its comment gives why). Method 1 has no context to
   // exempt the sky with; no smoke region of the suite was darker than the sky behind it (cd
@@ -67,6 +77,7 @@ struct Method1Params {
     t.add("flicker_min", &flicker_min);
     t.add("convex_lines_min", &convex_lines_min);
     t.add("vote_min", &vote_min);
+    t.add("keep_vote_min", &keep_vote_min);
     t.add("lift_min", &lift_min_grey);
     t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
@@ -139,9 +150,12 @@ class Method1 final : public MethodBase {
       v.stages |= stage::convex;
     }
     v.score = vote;
-    v.pass = vote >= p_.vote_min && c.bbox.height >= p_.min_height_px &&
-             mean_lift_grey(in.luma, background_.background(), c.bbox, c.mask) > p_.lift_min_grey;
+    const bool tall_and_lifting =
+        c.bbox.height >= p_.min_height_px &&
+        mean_lift_grey(in.luma, background_.background(), c.bbox, c.mask) > p_.lift_min_grey;
+    v.pass = vote >= p_.vote_min && tall_and_lifting;
     if (v.pass) v.stages |= stage::vote;
+    v.keep_on_rules = p_.keep_vote_min > 0 && vote >= p_.keep_vote_min && tall_and_lifting;
     return v;
   }
 

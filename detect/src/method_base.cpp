@@ -202,7 +202,10 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // itself does not shrink below 30 m^2 or stop being over burnable ground. Pooled over four
     // suite seeds, when added: cd +0.004 (m1), +0.005 (m3), no added false alarm
     // (docs/EVALUATION_HISTORY.md).
-    bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) : verdict.pass && rules;
+    const bool applies_rules = on.min_area || on.growth || on.fri;
+    bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) ||
+                                      (applies_rules && rules && verdict.keep_on_rules)
+                                : verdict.pass && rules;
     // The growth rule's lower side (AdaptationParams::smoke_speed_min_m_s): a region that has
     // held still for longer than smoke can is a patch of lasting change; the alarm goes, and is
     // not raised again while the region holds. Until the forty-first pass the rule read raised

@@ -31,6 +31,9 @@ struct Verdict {
   // ... and keep a raised one: the per-frame clues only, without the tests over time, which
   // verify a young plume before the alarm (empty: as pass).
   std::optional<bool> keep;
+  // ... or keep it on less, where the adaptive variant's §5 rules still hold for the region: the
+  // maps then vouch for what the weaker clues say (Method 1's keep_vote_min).
+  bool keep_on_rules = false;
   // ... or withdraw it at once: on the frame after it was raised the region shows what would
   // have kept it from being raised (Method 3: it froze or returned to an earlier outline).
   bool withdraw = false;

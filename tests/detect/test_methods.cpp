@@ -1710,3 +1710,56 @@ TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect
   CHECK(far_kept >= far_base + 10);
   CHECK(alarm_frames_after(1000, 2000, 3) == alarm_frames_after(1000, 2000, 0));
 }
+
+namespace {
+
+// Method 1 on a plume that grows from frame 10 to 30 (radius 8 to 18 px, base on row 160), then
+// stays that size, its opacity wavering; from frame 45 its inside takes a coarse texture (2-px
+// squares of +-50 grey), as a plume that takes in the edges of the land behind it does, and the
+// energy clue fails (e_n / e_b over its upper bound): the vote is 3 of the 4 needed. The frames
+// from 45 on with an alarm on the plume. The adaptive variant's maps: 2 m^2 per pixel, FRI 0.6,
+// where the plume passes every rule.
+int m1_alarm_frames_after_texture(Variant variant, double keep_vote_min) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const SceneMaps maps = variant == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
+  auto d = make(Method::m1, variant, maps, {}, {{"keep_vote_min", keep_vote_min}});
+  int late_alarm_frames = 0;
+  for (int k = 0; k < 90; ++k) {
+    const int radius = 8 + std::clamp(k - 10, 0, 20) / 2;
+    const double opacity = 0.5 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
+    const cv::Point centre(kSource.x, kBaseRow - radius);
+    cv::Mat frame = bg;
+    if (k >= 10) frame = vigil::test::with_plume(bg, centre, radius, opacity);
+    if (k >= 45)
+      for (int v = centre.y - radius; v <= centre.y + radius; ++v)
+        for (int u = centre.x - radius; u <= centre.x + radius; ++u) {
+          if (std::pow(u - centre.x, 2) + std::pow(v - centre.y, 2) > std::pow(radius - 2, 2))
+            continue;
+          auto& p = frame.at<cv::Vec3b>(v, u);
+          const int step = (u / 2 + v / 2) % 2 ? 50 : -50;
+          for (int c = 0; c < 3; ++c)
+            p[c] = cv::saturate_cast<uchar>(p[c] + step);
+        }
+    bool alarm = false;
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+      alarm |= r.alarm && r.bbox.contains(kSource);
+    late_alarm_frames += alarm && k >= 45;
+  }
+  return late_alarm_frames;
+}
+
+}  // namespace
+
+TEST_CASE("Method 1 adaptive: a raised alarm is kept on a vote of 3 while the rules hold",
+          "[detect][m1][adaptive]") {
+  // The adaptive variant keeps it for the 45 frames from 45 s on: motion, chroma and convexity
+  // still vote, and the plume passes the 30 m^2, growth and FRI rules.
+  CHECK(m1_alarm_frames_after_texture(Variant::adaptive, 3.0) == 45);
+  // At keep_vote_min 0 the vote's falls to 3 release it within 20 frames.
+  CHECK(m1_alarm_frames_after_texture(Variant::adaptive, 0.0) <= 20);
+  // The standard variant, which has no rules to vouch for the weaker vote, releases it 10
+  // frames after the vote fell to 3, at any keep_vote_min.
+  const int standard_released = m1_alarm_frames_after_texture(Variant::standard, 3.0);
+  CHECK(standard_released <= 10);
+  CHECK(standard_released == m1_alarm_frames_after_texture(Variant::standard, 0.0));
+}
