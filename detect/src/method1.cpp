@@ -49,8 +49,8 @@ struct Method1Params {
   // chroma drop or convexity lost), and ten such frames in a row released the alarm while the
   // smoke was still there. A hysteresis, as a detector's keeping threshold below its raising
   // one; without the maps' rules it would keep the standard variant's false alarms as long
-  // (every rendered set with it on in both variants: standard cd 0.337 -> 0.354 at fa 0.054 ->
-  // 0.087 over seeds 1-8 and 85-88, MCC 0.342 -> 0.310).
+  // (with it on in both variants, seeds 1-8 and 85-88 pooled: standard cd 0.337 -> 0.354 at fa
+  // 0.054 -> 0.087, MCC 0.342 -> 0.310).
   double keep_vote_min = 3;
   // And a veto: the region must lighten what lies behind it by more than this on average (grey
   // levels), as Method 3's land regions must (its comment gives why). Method 1 has no context to

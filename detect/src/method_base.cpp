@@ -201,7 +201,8 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // background learns a lasting plume's body (its base and edges stay), while the smoke
     // itself does not shrink below 30 m^2 or stop being over burnable ground. Pooled over four
     // suite seeds, when added: cd +0.004 (m1), +0.005 (m3), no added false alarm
-    // (docs/EVALUATION_HISTORY.md).
+    // (docs/EVALUATION_HISTORY.md). Where the variant's rules still hold, a method may keep the
+    // alarm on weaker clues (Verdict::keep_on_rules): the maps vouch for the region.
     const bool applies_rules = on.min_area || on.growth || on.fri;
     bool passed = track.alarmed ? verdict.keep.value_or(verdict.pass) ||
                                       (applies_rules && rules && verdict.keep_on_rules)

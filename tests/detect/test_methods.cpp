@@ -1755,7 +1755,7 @@ TEST_CASE("Method 1 adaptive: a raised alarm is kept on a vote of 3 while the ru
   // The adaptive variant keeps it for the 45 frames from 45 s on: motion, chroma and convexity
   // still vote, and the plume passes the 30 m^2, growth and FRI rules.
   CHECK(m1_alarm_frames_after_texture(Variant::adaptive, 3.0) == 45);
-  // At keep_vote_min 0 the vote's falls to 3 release it within 20 frames.
+  // At keep_vote_min 0 its vote's falls to 3 release it within 20 frames.
   CHECK(m1_alarm_frames_after_texture(Variant::adaptive, 0.0) <= 20);
   // The standard variant, which has no rules to vouch for the weaker vote, releases it 10
   // frames after the vote fell to 3, at any keep_vote_min.

@@ -171,7 +171,7 @@ struct AdaptationParams {
   // pass, docs/EVALUATION.md; 0 = each its own area, as until then). The segmentation splits a
   // near plume at the skyline, and the base alone can stay under 30 m^2 while the body is over
   // it: seed 85's smoke01, 1.1 km away, a base of 9-33 px at 0.5 m^2 (5-17 m^2) under a body of
-  // 60-180 px; Method 1 adaptive raised its first alarm at frame 54 (standard 29), with this 40.
+  // up to 180 px; Method 1 adaptive raised its first alarm at frame 54 (standard 29), with this 40.
   double plume_piece_area = 1.0;
   // A region with no ground pixel and no piece below it that stands on the skyline, terrain
   // within this many pixels below some column's lowest pixel (down through sky), is smoke
