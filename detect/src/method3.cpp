@@ -224,6 +224,16 @@ struct Method3Params {
   // (seed 80's smoke08 at 0.144): pooled cd 0.795 -> 0.788 at fa 0.0087 -> 0.0038, MCC a tie;
   // not kept.
   double surround_lift_ratio_max = 0.15;
+  // In the adaptive variant, a raised alarm is kept while its region passes the §5 rules even
+  // once it no longer lightens the land in the background: the context's other half, where the
+  // region stands, is still asked (Verdict::keep_on_rules; our choice, forty-sixth pass,
+  // docs/EVALUATION.md; 0 = the lift is asked to keep it, as the standard variant asks). The
+  // background learns a lasting plume's body until the region's change is 0 or below: seed 58's
+  // smoke15, 6.0 km away, lifts -0.04 to -1.2 grey from frame 83 on and its alarm went at 92, 42
+  // of its frames found (standard 84, whose own context calls half its pixels sky); with this
+  // 81. On the far ground an alarm still goes once its region stops lifting
+  // (AdaptationParams::far_context_release).
+  double keep_without_lift = 1;
   // A plume fills what it grows into: an alarm is not raised while the share of its box that
   // the region fills is below this fraction of what it was dynamics_steps - 1 observations
   // back. Glitter on a lake is a speck of a pixel or two that bursts into a scatter of
@@ -297,6 +307,7 @@ struct Method3Params {
     t.add("lift_coherence_min", &lift_coherence_min);
     t.add("sway_band_share", &sway_band_share);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
+    t.add("keep_without_lift", &keep_without_lift);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
     t.add("water_fill_min", &water_fill_min);
     t.add("shift_share_max", &shift_share_max);
@@ -558,11 +569,11 @@ class Method3 final : public MethodBase {
     // the context asks where the smoke stands, the FRI rule what burns there).
     const double lift_grey = mean_lift_grey(slow_luma_, background_.background(), c.bbox, c.mask);
     const bool lifts = where == kSky ? lifts_land_part(c, counts) : lifts_land(c.bbox, lift_grey);
-    const bool context_ok =
-        lifts &&
-        (where == kLand || (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
-         (where == kWater && touches_land_below(c, int(p_.water_foot_gap_px))) ||
-         (where != kLand && track.kept_land_risk(c.bbox, 0.0)));
+    const bool stands = where == kLand ||
+                        (where == kSky && touches_land_below(c, int(p_.silhouette_gap_px))) ||
+                        (where == kWater && touches_land_below(c, int(p_.water_foot_gap_px))) ||
+                        (where != kLand && track.kept_land_risk(c.bbox, 0.0));
+    const bool context_ok = lifts && stands;
     v.stages |= (colour ? stage::chroma : 0) | (texture ? stage::energy : 0) |
                 (dynamic ? stage::dynamics : 0) | (context_ok ? stage::context : 0);
     v.score = colour + texture + dynamic + context_ok;
@@ -580,6 +591,8 @@ class Method3 final : public MethodBase {
                                      ? std::min(far.far_min_height_px, p_.min_height_px)
                                      : p_.min_height_px;
     v.keep = colour && texture && context_ok && c.bbox.height >= min_height_px;
+    v.keep_on_rules =
+        p_.keep_without_lift > 0 && colour && texture && stands && c.bbox.height >= min_height_px;
     const bool sparse_on_water = where == kWater && track.history.back().fill() < p_.water_fill_min;
     v.pass = *v.keep && dynamic && !scattered(track) && !sparse_on_water &&
              may_raise(c, track, where, lift_grey);

@@ -1763,3 +1763,44 @@ TEST_CASE("Method 1 adaptive: a raised alarm is kept on a vote of 3 while the ru
   CHECK(standard_released <= 10);
   CHECK(standard_released == m1_alarm_frames_after_texture(Variant::standard, 0.0));
 }
+
+namespace {
+
+// Method 3 on a plume that grows from frame 10 to 30 (radius 8 to 18 px, base on row 160), then
+// stays that size, its opacity wavering; from frame 45 it is a darker grey (85, the land's luma
+// 91 under it), as a lasting plume the background has learnt: the region no longer lightens the
+// land. The frames from 60 on with an alarm on the plume. The adaptive variant's maps: 2 m^2 per
+// pixel, FRI 0.6, where the plume passes every rule.
+int m3_alarm_frames_once_learnt(Variant variant, double keep_without_lift) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const SceneMaps maps = variant == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
+  auto d = make(Method::m3, variant, maps, {}, {{"keep_without_lift", keep_without_lift}});
+  int late_alarm_frames = 0;
+  for (int k = 0; k < 90; ++k) {
+    const int radius = 8 + std::clamp(k - 10, 0, 20) / 2;
+    const double opacity = 0.65 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
+    cv::Mat frame = bg;
+    if (k >= 10)
+      frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, opacity,
+                                      k >= 45 ? 85 : 185);
+    bool alarm = false;
+    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+      alarm |= r.alarm && r.bbox.contains(kSource);
+    late_alarm_frames += alarm && k >= 60;
+  }
+  return late_alarm_frames;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Method 3 adaptive: a raised alarm that no longer lifts the land is kept while the "
+    "rules hold",
+    "[detect][m3][adaptive]") {
+  // Kept for the 30 frames from 60 s on: colour and texture still pass, the region stands on
+  // land, and the plume passes the 30 m^2, growth and FRI rules.
+  CHECK(m3_alarm_frames_once_learnt(Variant::adaptive, 1.0) == 30);
+  // Released without it, as the standard variant, which has no rules, releases it either way.
+  CHECK(m3_alarm_frames_once_learnt(Variant::adaptive, 0.0) == 0);
+  CHECK(m3_alarm_frames_once_learnt(Variant::standard, 1.0) == 0);
+}
