@@ -32,7 +32,8 @@ struct Verdict {
   // verify a young plume before the alarm (empty: as pass).
   std::optional<bool> keep;
   // ... or keep it on less, where the adaptive variant's §5 rules still hold for the region: the
-  // maps then vouch for what the weaker clues say (Method 1's keep_vote_min).
+  // maps then vouch for what the weaker clues say (Method 1's keep_vote_min, Method 3's
+  // keep_without_lift).
   bool keep_on_rules = false;
   // ... or withdraw it at once: on the frame after it was raised the region shows what would
   // have kept it from being raised (Method 3: it froze or returned to an earlier outline).
