@@ -1713,39 +1713,51 @@ TEST_CASE("Method 3 adaptive: on far ground the height rule asks less", "[detect
 
 namespace {
 
-// Method 1 on a plume that grows from frame 10 to 30 (radius 8 to 18 px, base on row 160), then
-// stays that size, its opacity wavering; from frame 45 its inside takes a coarse texture (2-px
-// squares of +-50 grey), as a plume that takes in the edges of the land behind it does, and the
-// energy clue fails (e_n / e_b over its upper bound): the vote is 3 of the 4 needed. The frames
-// from 45 on with an alarm on the plume. The adaptive variant's maps: 2 m^2 per pixel, FRI 0.6,
-// where the plume passes every rule.
-int m1_alarm_frames_after_texture(Variant variant, double keep_vote_min) {
+// The frames from from_frame on with an alarm on the plume, of a detector of method and variant
+// (the adaptive variant on maps of 2 m^2 per pixel and FRI 0.6, where the plume passes every
+// rule) over 90 frames of frame_at(bg, k, radius): a plume that grows from frame 10 to 30 (radius
+// 8 to 18 px, base on row 160), then stays that size.
+int late_alarm_frames(Method method, Variant variant,
+                      const std::map<std::string, double>& overrides, int from_frame,
+                      const std::function<cv::Mat(const cv::Mat&, int, int)>& frame_at) {
   const cv::Mat bg = vigil::test::textured_background(kSize);
   const SceneMaps maps = variant == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
-  auto d = make(Method::m1, variant, maps, {}, {{"keep_vote_min", keep_vote_min}});
-  int late_alarm_frames = 0;
+  auto d = make(method, variant, maps, {}, overrides);
+  int alarm_frames = 0;
   for (int k = 0; k < 90; ++k) {
     const int radius = 8 + std::clamp(k - 10, 0, 20) / 2;
-    const double opacity = 0.5 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
-    const cv::Point centre(kSource.x, kBaseRow - radius);
-    cv::Mat frame = bg;
-    if (k >= 10) frame = vigil::test::with_plume(bg, centre, radius, opacity);
-    if (k >= 45)
-      for (int v = centre.y - radius; v <= centre.y + radius; ++v)
-        for (int u = centre.x - radius; u <= centre.x + radius; ++u) {
-          if (std::pow(u - centre.x, 2) + std::pow(v - centre.y, 2) > std::pow(radius - 2, 2))
-            continue;
-          auto& p = frame.at<cv::Vec3b>(v, u);
-          const int step = (u / 2 + v / 2) % 2 ? 50 : -50;
-          for (int c = 0; c < 3; ++c)
-            p[c] = cv::saturate_cast<uchar>(p[c] + step);
-        }
     bool alarm = false;
-    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
+    for (const auto& r : d->process(vigil::test::with_noise(frame_at(bg, k, radius), k), k).regions)
       alarm |= r.alarm && r.bbox.contains(kSource);
-    late_alarm_frames += alarm && k >= 45;
+    alarm_frames += alarm && k >= from_frame;
   }
-  return late_alarm_frames;
+  return alarm_frames;
+}
+
+// Method 1 on that plume, its opacity wavering; from frame 45 its inside takes a coarse texture
+// (2-px squares of +-50 grey), as a plume that takes in the edges of the land behind it does,
+// and the energy clue fails (e_n / e_b over its upper bound): the vote is 3 of the 4 needed. The
+// frames from 45 on with an alarm on the plume.
+int m1_alarm_frames_after_texture(Variant variant, double keep_vote_min) {
+  return late_alarm_frames(
+      Method::m1, variant, {{"keep_vote_min", keep_vote_min}}, 45,
+      [](const cv::Mat& bg, int k, int radius) {
+        const double opacity = 0.5 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
+        const cv::Point centre(kSource.x, kBaseRow - radius);
+        cv::Mat frame = bg;
+        if (k >= 10) frame = vigil::test::with_plume(bg, centre, radius, opacity);
+        if (k >= 45)
+          for (int v = centre.y - radius; v <= centre.y + radius; ++v)
+            for (int u = centre.x - radius; u <= centre.x + radius; ++u) {
+              if (std::pow(u - centre.x, 2) + std::pow(v - centre.y, 2) > std::pow(radius - 2, 2))
+                continue;
+              auto& p = frame.at<cv::Vec3b>(v, u);
+              const int step = (u / 2 + v / 2) % 2 ? 50 : -50;
+              for (int c = 0; c < 3; ++c)
+                p[c] = cv::saturate_cast<uchar>(p[c] + step);
+            }
+        return frame;
+      });
 }
 
 }  // namespace
@@ -1766,29 +1778,17 @@ TEST_CASE("Method 1 adaptive: a raised alarm is kept on a vote of 3 while the ru
 
 namespace {
 
-// Method 3 on a plume that grows from frame 10 to 30 (radius 8 to 18 px, base on row 160), then
-// stays that size, its opacity wavering; from frame 45 it is a darker grey (85, the land's luma
-// 91 under it), as a lasting plume the background has learnt: the region no longer lightens the
-// land. The frames from 60 on with an alarm on the plume. The adaptive variant's maps: 2 m^2 per
-// pixel, FRI 0.6, where the plume passes every rule.
+// Method 3 on that plume, its opacity wavering; from frame 45 it is a darker grey (85, the land's
+// luma 91 under it), as a lasting plume the background has learnt: the region no longer
+// lightens the land. The frames from 60 on with an alarm on the plume.
 int m3_alarm_frames_once_learnt(Variant variant, double keep_without_lift) {
-  const cv::Mat bg = vigil::test::textured_background(kSize);
-  const SceneMaps maps = variant == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
-  auto d = make(Method::m3, variant, maps, {}, {{"keep_without_lift", keep_without_lift}});
-  int late_alarm_frames = 0;
-  for (int k = 0; k < 90; ++k) {
-    const int radius = 8 + std::clamp(k - 10, 0, 20) / 2;
-    const double opacity = 0.65 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
-    cv::Mat frame = bg;
-    if (k >= 10)
-      frame = vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius}, radius, opacity,
-                                      k >= 45 ? 85 : 185);
-    bool alarm = false;
-    for (const auto& r : d->process(vigil::test::with_noise(frame, k), k).regions)
-      alarm |= r.alarm && r.bbox.contains(kSource);
-    late_alarm_frames += alarm && k >= 60;
-  }
-  return late_alarm_frames;
+  return late_alarm_frames(Method::m3, variant, {{"keep_without_lift", keep_without_lift}}, 60,
+                           [](const cv::Mat& bg, int k, int radius) {
+                             const double opacity = 0.65 + (k >= 30 ? 0.04 * ((k % 3) - 1) : 0.0);
+                             if (k < 10) return bg;
+                             return vigil::test::with_plume(bg, {kSource.x, kBaseRow - radius},
+                                                            radius, opacity, k >= 45 ? 85 : 185);
+                           });
 }
 
 }  // namespace
