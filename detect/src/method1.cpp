@@ -52,6 +52,13 @@ struct Method1Params {
   // (with it on in both variants, seeds 1-8 and 85-88 pooled: standard cd 0.337 -> 0.354 at fa
   // 0.054 -> 0.087, MCC 0.342 -> 0.310).
   double keep_vote_min = 3;
+  // Before the alarm, a frame on a vote of this (tall and lifting) holds the count of confirming
+  // frames where it would reset it, in both variants, where the adaptive variant's rules hold
+  // (Verdict::hold; our choice, forty-seventh pass, docs/EVALUATION.md; 0 = off): a far plume's
+  // chroma drop flickers about its threshold, its vote is 4 and 3 by turns, and six 4s in a row
+  // never came (seed 58's smoke02, 5.5 km: 0 frames in the adaptive variant, 66 in the standard
+  // one, whose vote held 6 frames once; with the hold 82 and 68). Six frames on 4 are still asked.
+  double hold_vote_min = 3;
   // And a veto: the region must lighten what lies behind it by more than this on average (grey
   // levels), as Method 3's land regions must (its comment gives why). Method 1 has no context to
   // exempt the sky with; no smoke region of the suite was darker than the sky behind it (cd
@@ -78,6 +85,7 @@ struct Method1Params {
     t.add("convex_lines_min", &convex_lines_min);
     t.add("vote_min", &vote_min);
     t.add("keep_vote_min", &keep_vote_min);
+    t.add("hold_vote_min", &hold_vote_min);
     t.add("lift_min", &lift_min_grey);
     t.add("min_height_px", &min_height_px);
     t.add("confirm_frames", &confirm_frames);
@@ -156,6 +164,7 @@ class Method1 final : public MethodBase {
     v.pass = vote >= p_.vote_min && tall_and_lifting;
     if (v.pass) v.stages |= stage::vote;
     v.keep_on_rules = p_.keep_vote_min > 0 && vote >= p_.keep_vote_min && tall_and_lifting;
+    v.hold = p_.hold_vote_min > 0 && vote >= p_.hold_vote_min && tall_and_lifting;
     return v;
   }
 

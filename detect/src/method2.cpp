@@ -34,6 +34,15 @@ struct Method2Params {
   double components_max = 3;
   double active_fraction_max = 0.2;  // more than 20 % of the image active: illumination
   double min_bins = 2;
+  // A raised alarm whose bins no longer grow (the growth constraint's low side fails) is kept
+  // while the components pass and it passed in the frame before (Verdict::keep; our choice,
+  // forty-seventh pass, both variants, docs/EVALUATION.md; 0 = off): a lasting plume thins from
+  // its edges and its outer bins fall back under the blue rise. Seed 5's smoke00 (0.7 km) shrinks
+  // from 1536 to 640 px in the 36 s after its raise, and ten such frames released it. Not on a
+  // burst (the constraint's high side: seed 68's clear16, a far patch whose bins grow 6-fold in
+  // 3 s), nor to bridge a broken run (seed 82's clear22, a cloud shadow's 20 000-px region whose
+  // components pass and fail by turns).
+  double keep_without_growth = 1;
 
   ParamTable table() {
     ParamTable t;
@@ -44,6 +53,7 @@ struct Method2Params {
     t.add("growth_fraction_max", &growth_fraction_max);
     t.add("components_max", &components_max);
     t.add("min_bins", &min_bins);
+    t.add("keep_without_growth", &keep_without_growth);
     return t;
   }
 };
@@ -151,17 +161,19 @@ class Method2 final : public MethodBase {
     v.stages = stage::motion | stage::blue | stage::persistence;
     const double bins_now = double(c.pixel_count) / (bin_ * bin_);
     const Observation* before = track.before(in.t_s, p_.growth_window_s);
-    bool growth_ok = false;
+    bool growth_ok = false, no_burst = false;
     if (before) {
       const double bins_before = double(before->pixel_count) / (bin_ * bin_);
       const double growth = bins_now - bins_before;
-      growth_ok =
-          growth >= 0 && growth <= p_.growth_fraction_max * bins_before + p_.growth_bins_extra;
+      no_burst = growth <= p_.growth_fraction_max * bins_before + p_.growth_bins_extra;
+      growth_ok = growth >= 0 && no_burst;
     }
     const bool components_ok =
         !illumination_ && components_ >= 1 && components_ <= p_.components_max;
     v.stages |= (growth_ok ? stage::bin_growth : 0) | (components_ok ? stage::components : 0);
     v.pass = growth_ok && components_ok;
+    if (p_.keep_without_growth > 0)
+      v.keep = v.pass || (components_ok && no_burst && track.fails == 0);
     v.score = bins_now;
     return v;
   }

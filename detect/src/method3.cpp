@@ -224,6 +224,15 @@ struct Method3Params {
   // (seed 80's smoke08 at 0.144): pooled cd 0.795 -> 0.788 at fa 0.0087 -> 0.0038, MCC a tie;
   // not kept.
   double surround_lift_ratio_max = 0.15;
+  // Under a dimmed ring (kDimmedRingGrey or more below the background: a cloud shadow over the
+  // land, or the day dimming) a region that darkens less than its ring by this much or more,
+  // grey, lightens the land as smoke does, as lifts_land reads it there, and the surround test
+  // does not hold its raise back (our choice, forty-seventh pass; 0 = off, as until then). Seed
+  // 86's smoke03, 6.2 km away, darkens by 4-5 grey while the land around it darkens by 8: the
+  // adaptive variant raised its alarm at frame 72, once its own change turned positive, the
+  // standard variant at 57, and both now at 38 (docs/EVALUATION.md). 3 grey, the ring's own
+  // dimming threshold, beyond the land's frame-to-frame noise of 1.3-2.7 grey; not swept.
+  double dimmed_lift_min_grey = 3;
   // In the adaptive variant, a raised alarm is kept while its region passes the §5 rules even
   // once it no longer lightens the land in the background: the context's other half, where the
   // region stands, is still asked (Verdict::keep_on_rules; our choice, forty-sixth pass,
@@ -307,6 +316,7 @@ struct Method3Params {
     t.add("lift_coherence_min", &lift_coherence_min);
     t.add("sway_band_share", &sway_band_share);
     t.add("surround_lift_ratio_max", &surround_lift_ratio_max);
+    t.add("dimmed_lift_min", &dimmed_lift_min_grey);
     t.add("keep_without_lift", &keep_without_lift);
     t.add("scatter_fill_ratio_min", &scatter_fill_ratio_min);
     t.add("water_fill_min", &water_fill_min);
@@ -472,8 +482,9 @@ class Method3 final : public MethodBase {
   // choice: a cloud shadow passing over a plume darkens the land and the plume together, and the
   // background, learning slowly, then lies above both; the plume stays lighter than the land
   // around it (seed 6's real-smoke25, 3 km: its ring 6-10 grey below the background, the plume
-  // 1-8 grey above the ring). A region that darkens less than its ring changes with its
-  // surroundings, which the surround test keeps from raising an alarm: this keeps raised ones.
+  // 1-8 grey above the ring). Until the forty-seventh pass such a region changed with its
+  // surroundings for the surround test, which kept it from raising an alarm, and this kept
+  // raised ones; it now raises too where it darkens dimmed_lift_min_grey less than its ring.
   bool lifts_land(const cv::Rect& box, double lift_grey) const {
     if (lift_grey > p_.lift_min_grey) return true;
     const double around_grey = change_around_grey(box);
@@ -516,9 +527,13 @@ class Method3 final : public MethodBase {
   }
 
   // Whether the ring around the region, whose change is around_grey, changed the way the region
-  // did (lift_grey), by at least surround_lift_ratio_max of it.
+  // did (lift_grey), by at least surround_lift_ratio_max of it; not where the ring dimmed and the
+  // region darkened dimmed_lift_min_grey less than it.
   bool changes_with_surroundings(double lift_grey, double around_grey) const {
     if (p_.surround_lift_ratio_max <= 0) return false;
+    if (p_.dimmed_lift_min_grey > 0 && around_grey <= -kDimmedRingGrey &&
+        lift_grey - around_grey >= p_.dimmed_lift_min_grey)
+      return false;
     return lift_grey * around_grey > 0 &&
            std::abs(around_grey) >= p_.surround_lift_ratio_max * std::abs(lift_grey);
   }

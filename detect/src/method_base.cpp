@@ -223,11 +223,15 @@ FrameResult MethodBase::process(const cv::Mat& bgr, double t_s) {
     // glitter that raised the alarm while its foot touched the shore. Seeds 1-4, when added:
     // Method 3 adaptive fa 57 -> 47 frames, no smoke frame lost (docs/EVALUATION_HISTORY.md).
     // And the method's own withdrawal, in both variants (Verdict::withdraw).
+    const bool was_alarmed = track.alarmed;
     if (track.alarmed && (held_still || on_water_without_risk || verdict.withdraw)) {
       passed = false;
       track.alarmed = false;
     }
-    track.passes = passed ? track.passes + 1 : 0;
+    // Before the alarm, a frame that holds (Verdict::hold) where the rules do keeps the count;
+    // not a region held still past its time, nor an alarm just released.
+    const bool holds = !was_alarmed && !passed && !held_still && rules && verdict.hold;
+    track.passes = passed ? track.passes + 1 : holds ? track.passes : 0;
     track.fails = passed ? 0 : track.fails + 1;
     if (track.fails >= kReleaseFrames) track.alarmed = false;
     if (track.passes >= confirm_frames()) {

@@ -35,6 +35,9 @@ struct Verdict {
   // maps then vouch for what the weaker clues say (Method 1's keep_vote_min, Method 3's
   // keep_without_lift).
   bool keep_on_rules = false;
+  // Before the alarm: a frame that does not pass holds the count of confirming frames instead
+  // of resetting it, where the variant's rules hold (Method 1's hold_vote_min).
+  bool hold = false;
   // ... or withdraw it at once: on the frame after it was raised the region shows what would
   // have kept it from being raised (Method 3: it froze or returned to an earlier outline).
   bool withdraw = false;

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 
 #include "expect_error.hpp"
 #include "scenes.hpp"
@@ -638,11 +639,12 @@ namespace {
 // base, as a cloud shadow creeping over them does (seed 6's real-smoke25 dims 20 grey in 50 s),
 // less with distance from it (a Gaussian of 50 px: a cloud's penumbra is wide). The plume stays
 // lighter than the land around it.
-cv::Mat shadowed_column_frame(const cv::Mat& bg, int k, bool plume, double dim_per_frame) {
+cv::Mat shadowed_column_frame(const cv::Mat& bg, int k, bool plume, double dim_per_frame,
+                              int plume_from = 10, double plume_opacity = 0.35) {
   cv::Mat frame = bg.clone();
-  if (plume && k >= 10) {
-    const int height_px = 6 + std::min(k - 10, 30);
-    const double opacity = 0.35 + (k >= 40 ? 0.03 * ((k % 3) - 1) : 0.0);
+  if (plume && k >= plume_from) {
+    const int height_px = 6 + std::min(k - plume_from, 30);
+    const double opacity = plume_opacity + (k >= plume_from + 30 ? 0.03 * ((k % 3) - 1) : 0.0);
     cv::Mat column = frame(cv::Rect(kSource.x - 2, kBaseRow - height_px, 4, height_px));
     cv::addWeighted(column, 1 - opacity, cv::Mat(column.size(), CV_8UC3, cv::Scalar::all(185)),
                     opacity, 0, column);
@@ -711,6 +713,65 @@ TEST_CASE("Method 3: a plume under a passing cloud shadow keeps its alarm", "[de
   CHECK(adaptive.shaded_context_frames >= 28);
   CHECK(adaptive.shaded_alarm_frames >= 28);
   CHECK(adaptive.alarms_without_plume == 0);
+}
+
+namespace {
+
+// A plume that rises under a cloud shadow already deepening: the shadow dims the land from frame
+// 45 on (shadowed_column_frame), the column rises from frame 60. The frames with an alarm on the
+// plume, the first of them, and the alarms elsewhere, with the plume and over the shadow alone.
+struct RiseInShadow {
+  int first_alarm = -1, plume_alarm_frames = 0, alarms_elsewhere = 0, alarms_without_plume = 0;
+};
+
+RiseInShadow rise_in_shadow(Variant variant, double opacity, double dim_per_frame,
+                            double dimmed_lift_min) {
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const cv::Point in_plume(kSource.x, kBaseRow - 3);
+  const SceneMaps maps = variant == Variant::adaptive ? flat_maps(kSize, 2.0) : SceneMaps{};
+  const std::map<std::string, double> overrides{{"dimmed_lift_min", dimmed_lift_min}};
+  auto d = make(Method::m3, variant, maps, {}, overrides);
+  auto quiet = make(Method::m3, variant, maps, {}, overrides);
+  RiseInShadow o;
+  for (int k = 0; k < 110; ++k) {
+    for (const auto& r :
+         d->process(shadowed_column_frame(bg, k, true, dim_per_frame, 60, opacity), k).regions) {
+      if (!r.alarm) continue;
+      if (!r.bbox.contains(in_plume)) {
+        ++o.alarms_elsewhere;
+        continue;
+      }
+      if (o.first_alarm < 0) o.first_alarm = k;
+      ++o.plume_alarm_frames;
+    }
+    for (const auto& r :
+         quiet->process(shadowed_column_frame(bg, k, false, dim_per_frame), k).regions)
+      o.alarms_without_plume += r.alarm;
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("Method 3: a plume rising under a deepening cloud shadow raises its alarm",
+          "[detect][m3]") {
+  // The land around the plume darkens faster than the background follows, and the plume's
+  // region, which takes in the shadowed land at its base, darkens too, less than its ring: by
+  // its own change it changes with its surroundings, against its ring it lightens the land.
+  // With dimmed_lift_min 3 the surround test reads it against the ring, and the alarm is raised
+  // 2 s after the plume appears; at 0 it is never raised.
+  for (const auto& [variant, opacity, dim] :
+       {std::tuple{Variant::adaptive, 0.35, 0.006}, std::tuple{Variant::standard, 0.45, 0.008}}) {
+    const RiseInShadow on = rise_in_shadow(variant, opacity, dim, 3.0);
+    CHECK(on.first_alarm >= 60);
+    CHECK(on.first_alarm <= 70);
+    CHECK(on.plume_alarm_frames >= 25);
+    CHECK(on.alarms_elsewhere == 0);
+    CHECK(on.alarms_without_plume == 0);  // the shadow alone darkens the land: no alarm
+    const RiseInShadow off = rise_in_shadow(variant, opacity, dim, 0.0);
+    CHECK(off.first_alarm == -1);
+    CHECK(off.alarms_without_plume == 0);
+  }
 }
 
 TEST_CASE("Method 2: persistence delays the alarm, many components are no alarm", "[detect][m2]") {
@@ -1760,6 +1821,32 @@ int m1_alarm_frames_after_texture(Variant variant, double keep_vote_min) {
       });
 }
 
+// Method 1 on that plume, which in every other frame lightens the land by adding to its three
+// channels alike, where in the frames between it blends the land toward its grey: the chroma
+// clue fails in those frames (the land's Cb and Cr stay as they were) and the vote flickers
+// between 4 and 3, before the alarm as after. The frames with an alarm on the plume.
+int m1_alarm_frames_flickering(Variant variant, double hold_vote_min) {
+  return late_alarm_frames(Method::m1, variant, {{"hold_vote_min", hold_vote_min}}, 0,
+                           [](const cv::Mat& bg, int k, int radius) {
+                             const cv::Point centre(kSource.x, kBaseRow - radius);
+                             if (k < 10) return bg;
+                             cv::Mat frame = vigil::test::with_plume(bg, centre, radius, 0.5);
+                             if (k % 2 == 0) return frame;
+                             cv::Mat1b luma_bg, luma_plume;
+                             cv::cvtColor(bg, luma_bg, cv::COLOR_BGR2GRAY);
+                             cv::cvtColor(frame, luma_plume, cv::COLOR_BGR2GRAY);
+                             cv::Mat added = bg.clone();
+                             for (int v = 0; v < bg.rows; ++v)
+                               for (int u = 0; u < bg.cols; ++u) {
+                                 const int lift = int(luma_plume(v, u)) - int(luma_bg(v, u));
+                                 auto& p = added.at<cv::Vec3b>(v, u);
+                                 for (int c = 0; c < 3; ++c)
+                                   p[c] = cv::saturate_cast<uchar>(p[c] + lift);
+                               }
+                             return added;
+                           });
+}
+
 }  // namespace
 
 TEST_CASE("Method 1 adaptive: a raised alarm is kept on a vote of 3 while the rules hold",
@@ -1774,6 +1861,17 @@ TEST_CASE("Method 1 adaptive: a raised alarm is kept on a vote of 3 while the ru
   const int standard_released = m1_alarm_frames_after_texture(Variant::standard, 3.0);
   CHECK(standard_released <= 10);
   CHECK(standard_released == m1_alarm_frames_after_texture(Variant::standard, 0.0));
+}
+
+TEST_CASE("Method 1: a frame on a vote of 3 holds the confirmation count", "[detect][m1]") {
+  // The plume's vote is 4 in every other frame and 3 in the frames between: 6 consecutive passes
+  // never come. Held by the frames on 3 (and, in the adaptive variant, by the rules), the count
+  // reaches 6 and the alarm is raised; then it stays (no ten failing frames in a row).
+  for (const Variant variant : {Variant::standard, Variant::adaptive})
+    CHECK(m1_alarm_frames_flickering(variant, 3.0) >= 60);  // of the plume's 80 frames
+  // Reset by them without it: no alarm.
+  CHECK(m1_alarm_frames_flickering(Variant::adaptive, 0.0) == 0);
+  CHECK(m1_alarm_frames_flickering(Variant::standard, 0.0) == 0);
 }
 
 namespace {
@@ -1803,4 +1901,31 @@ TEST_CASE(
   // Released without it, as the standard variant, which has no rules, releases it either way.
   CHECK(m3_alarm_frames_once_learnt(Variant::adaptive, 0.0) == 0);
   CHECK(m3_alarm_frames_once_learnt(Variant::standard, 1.0) == 0);
+}
+
+namespace {
+
+// Method 2 on that plume; from frame 45 it thins from its edges, its radius falling 1 px every 4
+// frames (18 to 8 px), its base where it was, as a lasting plume's outer bins lose the smoke: the
+// bins shrink, and the growth constraint (0 <= dA) fails. The frames from 50 on with an alarm on
+// the plume.
+int m2_alarm_frames_while_thinning(Variant variant, double keep_without_growth) {
+  return late_alarm_frames(Method::m2, variant, {{"keep_without_growth", keep_without_growth}}, 50,
+                           [](const cv::Mat& bg, int k, int radius) {
+                             if (k < 10) return bg;
+                             const int r = k < 45 ? radius : std::max(radius - (k - 45) / 4, 8);
+                             return vigil::test::with_plume(bg, {kSource.x, kBaseRow - r}, r, 0.65);
+                           });
+}
+
+}  // namespace
+
+TEST_CASE("Method 2: a raised alarm whose bins shrink is kept", "[detect][m2]") {
+  // Kept for the 40 frames from 50 s on in both variants: one component, no burst, and in the
+  // adaptive variant the plume passes the 30 m^2, growth and FRI rules the raise asked.
+  for (const Variant variant : {Variant::standard, Variant::adaptive}) {
+    CHECK(m2_alarm_frames_while_thinning(variant, 1.0) == 40);
+    // Released within 10 frames of the shrinking without it.
+    CHECK(m2_alarm_frames_while_thinning(variant, 0.0) <= 10);
+  }
 }
