@@ -230,7 +230,7 @@ struct Method3Params {
   // does not hold its raise back (our choice, forty-seventh pass; 0 = off, as until then). Seed
   // 86's smoke03, 6.2 km away, darkens by 4-5 grey while the land around it darkens by 8: the
   // adaptive variant raised its alarm at frame 72, once its own change turned positive, the
-  // standard variant at 57, and both now at 38 (docs/EVALUATION.md). 3 grey, the ring's own
+  // standard variant at 57; now at 38 and 39 (docs/EVALUATION.md). 3 grey, the ring's own
   // dimming threshold, beyond the land's frame-to-frame noise of 1.3-2.7 grey; not swept.
   double dimmed_lift_min_grey = 3;
   // In the adaptive variant, a raised alarm is kept while its region passes the §5 rules even
