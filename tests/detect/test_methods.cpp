@@ -1934,14 +1934,12 @@ namespace {
 
 // Frames 10-59 of a small plume held in place: a disc of radius 3 px and 30 % opacity, lighter
 // than the land, its edge feathered over 0.7 px (a far plume's few pixels). The frames whose
-// region on it passes Method 3's texture clue, read inside it at energy_interior_blocks_min.
+// region on it passes Method 3's texture clue, the interior reading at energy_interior_blocks_min.
 int small_plume_texture_frames(double interior_blocks_min) {
-  const int radius_px = 3;
-  const float opacity = 0.3f;
   const cv::Mat bg = vigil::test::textured_background(kSize);
-  const cv::Point centre(kSource.x, kBaseRow - radius_px);
+  const cv::Point centre(kSource.x, kBaseRow - 3);
   cv::Mat1f alpha(kSize, 0.0f);
-  cv::circle(alpha, centre, radius_px, opacity, cv::FILLED);
+  cv::circle(alpha, centre, 3, 0.3f, cv::FILLED);
   cv::GaussianBlur(alpha, alpha, cv::Size(0, 0), 0.7);
   cv::Mat plume = bg.clone();
   for (int v = 0; v < kSize.height; ++v)
