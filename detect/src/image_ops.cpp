@@ -65,22 +65,15 @@ void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_satu
 
 namespace {
 
-// Whether the 2x2 block at (x, y) of mask counts (WaveletBlocks).
-bool block_counts(const cv::Mat1b& mask, int x, int y, WaveletBlocks blocks) {
-  if (mask.empty()) return true;
-  if (blocks == WaveletBlocks::interior)
-    return mask(y, x) && mask(y, x + 1) && mask(y + 1, x) && mask(y + 1, x + 1);
-  return mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1);
-}
-
 template <typename T>
-double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
+double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
   double sum = 0;
   for (int y = 0; y + 1 < roi.height; y += 2) {
     const T* r0 = image.ptr<T>(roi.y + y) + roi.x;
     const T* r1 = image.ptr<T>(roi.y + y + 1) + roi.x;
     for (int x = 0; x + 1 < roi.width; x += 2) {
-      if (!block_counts(mask, x, y, blocks)) continue;
+      if (!mask.empty() && !(mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1)))
+        continue;
       const double a = r0[x], b = r0[x + 1], c = r1[x], d = r1[x + 1];
       const double lh = (a + b - c - d) / 4, hl = (a - b + c - d) / 4, hh = (a - b - c + d) / 4;
       sum += lh * lh + hl * hl + hh * hh;
@@ -149,20 +142,19 @@ double shift_explained_share(const cv::Mat1b& frame, const cv::Mat1f& background
   return std::clamp((a * gxd + b * gyd) / dd, 0.0, 1.0);
 }
 
-double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask,
-                      WaveletBlocks blocks) {
+double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
   roi &= cv::Rect(0, 0, image.cols, image.rows);
   CV_Assert(mask.empty() || mask.size() == roi.size());
-  if (image.type() == CV_8UC1) return energy_of<std::uint8_t>(image, roi, mask, blocks);
+  if (image.type() == CV_8UC1) return energy_of<std::uint8_t>(image, roi, mask);
   CV_Assert(image.type() == CV_32FC1);
-  return energy_of<float>(image, roi, mask, blocks);
+  return energy_of<float>(image, roi, mask);
 }
 
-int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
+int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask) {
   int n = 0;
   for (int y = 0; y + 1 < roi.height; y += 2)
     for (int x = 0; x + 1 < roi.width; x += 2)
-      n += block_counts(mask, x, y, blocks);
+      n += mask.empty() || (mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1));
   return n;
 }
 
