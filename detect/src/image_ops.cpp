@@ -65,15 +65,35 @@ void luma_and_chroma(const cv::Mat& bgr, cv::Mat1b& luma, cv::Mat1b& chroma_satu
 
 namespace {
 
+// Whether mask holds (x, y); the pixels beyond it lie outside the region it is the mask of.
+bool in_mask(const cv::Mat1b& mask, int x, int y) {
+  return x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask(y, x);
+}
+
+// Whether the 2x2 block at (x, y) of mask counts (WaveletBlocks). Interior: its four pixels
+// and their eight 4-neighbours outside it are all in the mask, i.e. the block lies in the mask
+// eroded by a pixel, so that a ragged outline's step reaches none of its pixels' differences.
+bool block_counts(const cv::Mat1b& mask, int x, int y, WaveletBlocks blocks) {
+  if (mask.empty()) return true;
+  if (blocks == WaveletBlocks::interior) {
+    for (int dy = -1; dy <= 2; ++dy)
+      for (int dx = -1; dx <= 2; ++dx) {
+        const bool corner = (dx == -1 || dx == 2) && (dy == -1 || dy == 2);
+        if (!corner && !in_mask(mask, x + dx, y + dy)) return false;
+      }
+    return true;
+  }
+  return mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1);
+}
+
 template <typename T>
-double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
+double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
   double sum = 0;
   for (int y = 0; y + 1 < roi.height; y += 2) {
     const T* r0 = image.ptr<T>(roi.y + y) + roi.x;
     const T* r1 = image.ptr<T>(roi.y + y + 1) + roi.x;
     for (int x = 0; x + 1 < roi.width; x += 2) {
-      if (!mask.empty() && !(mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1)))
-        continue;
+      if (!block_counts(mask, x, y, blocks)) continue;
       const double a = r0[x], b = r0[x + 1], c = r1[x], d = r1[x + 1];
       const double lh = (a + b - c - d) / 4, hl = (a - b + c - d) / 4, hh = (a - b - c + d) / 4;
       sum += lh * lh + hl * hl + hh * hh;
@@ -142,19 +162,20 @@ double shift_explained_share(const cv::Mat1b& frame, const cv::Mat1f& background
   return std::clamp((a * gxd + b * gyd) / dd, 0.0, 1.0);
 }
 
-double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask) {
+double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask,
+                      WaveletBlocks blocks) {
   roi &= cv::Rect(0, 0, image.cols, image.rows);
   CV_Assert(mask.empty() || mask.size() == roi.size());
-  if (image.type() == CV_8UC1) return energy_of<std::uint8_t>(image, roi, mask);
+  if (image.type() == CV_8UC1) return energy_of<std::uint8_t>(image, roi, mask, blocks);
   CV_Assert(image.type() == CV_32FC1);
-  return energy_of<float>(image, roi, mask);
+  return energy_of<float>(image, roi, mask, blocks);
 }
 
-int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask) {
+int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
   int n = 0;
   for (int y = 0; y + 1 < roi.height; y += 2)
     for (int x = 0; x + 1 < roi.width; x += 2)
-      n += mask.empty() || (mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1));
+      n += block_counts(mask, x, y, blocks);
   return n;
 }
 

@@ -97,6 +97,17 @@ struct Method3Params {
   // 16 grey^2 per 2x2 block as in Method 1) are undecided and pass, as the texture clue carries
   // no information there.
   double energy_ratio_max = 1.8, energy_floor_per_block = 16.0;
+  // Where a region has at least this many 2x2 blocks in its interior (a pixel inside its
+  // outline, WaveletBlocks::interior), the clue passes too when it passes over those alone (our
+  // choice, forty-ninth pass, both variants): the blocks its outline crosses hold the step from
+  // the land to a plume lighter than it, and a plume a few pixels wide, whose step is most of the
+  // energy there, fails the clue however translucent it is. Seed 6's smoke08 (4.6 km, a 4-12 x
+  // 4-6-px region, e_n / e_b 1.8-3.0 from frame 20 to 58) is raised at frame 52 (adaptive; 75
+  // before) and 50 (standard; 59). Blocks merely wholly inside the mask (tried, forty-eighth
+  // pass) let a 9 x 2-px far patch through (seed 92's clear19), which has no interior; read over
+  // the interior alone the clue lost two cloud-shadow tests' plumes (test_methods), which pass
+  // over the whole region: either reading suffices.
+  double energy_interior_blocks_min = 1;
   // Dynamics over the last observations: area not shrinking below 90 % in at least 3 of the last
   // 4 steps, centroid not sinking by more than 2 px, top not sinking by more than 1 px.
   double dynamics_steps = 4, dynamics_growing_min = 3;
@@ -299,6 +310,7 @@ struct Method3Params {
     t.add("intensity_min", &intensity_min);
     t.add("channel_spread_max", &channel_spread_max);
     t.add("energy_ratio_max", &energy_ratio_max);
+    t.add("energy_interior_blocks_min", &energy_interior_blocks_min);
     t.add("dynamics_growing_min", &dynamics_growing_min);
     t.add("sky_blue_margin", &sky.blue_margin);
     t.add("growth_span_s", &growth_span_s);
@@ -566,16 +578,25 @@ class Method3 final : public MethodBase {
     });
   }
 
+  // The texture clue over a region's blocks (WaveletBlocks): undecided, and passed, on a flat
+  // background; else the frame's energy below energy_ratio_max times the background's.
+  bool texture_decreases(const Candidate& c, WaveletBlocks blocks) const {
+    const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask, blocks);
+    if (e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask, blocks)) return true;
+    return wavelet_energy(slow_luma_, c.bbox, c.mask, blocks) / e_b < p_.energy_ratio_max;
+  }
+
   Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) override {
     Verdict v;
     v.stages = stage::motion;
     const ContextCounts counts = context_of(c);
     const Context where = counts.majority();
     const bool colour = colour_fraction(c, in.bgr) >= p_.colour_fraction_min;
-    const double e_n = wavelet_energy(slow_luma_, c.bbox, c.mask);
-    const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask);
-    const bool flat = e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask);
-    const bool texture = flat || e_n / e_b < p_.energy_ratio_max;
+    const bool reads_inside =
+        p_.energy_interior_blocks_min > 0 &&
+        wavelet_blocks(c.bbox, c.mask, WaveletBlocks::interior) >= p_.energy_interior_blocks_min;
+    const bool texture = texture_decreases(c, WaveletBlocks::touching) ||
+                         (reads_inside && texture_decreases(c, WaveletBlocks::interior));
     const bool dynamic = dynamics(track, where == kWater);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water;

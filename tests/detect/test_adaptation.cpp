@@ -588,6 +588,41 @@ TEST_CASE("wavelet energy falls under a translucent overlay, vanishes under an o
   CHECK(wavelet_blocks(roi, {}) == 32 * 32);
 }
 
+TEST_CASE("wavelet energy over a mask's interior blocks leaves out the step at its outline",
+          "[detect]") {
+  // A small translucent patch, 6 x 4 px inside an 8 x 6 box at an odd offset, lighter than the
+  // fine-textured land it covers: the blocks its outline crosses hold the step from land to
+  // patch, the blocks wholly inside it only the land's texture seen through it.
+  cv::Mat1b land(32, 32);
+  for (int v = 0; v < 32; ++v)
+    for (int u = 0; u < 32; ++u)
+      land(v, u) = cv::saturate_cast<uchar>(60 + ((u + v) % 3) * 12);
+  const cv::Rect roi(11, 13, 8, 6);
+  cv::Mat1b mask(roi.size(), std::uint8_t(0));
+  mask(cv::Rect(1, 1, 6, 4)).setTo(255);
+  cv::Mat1b covered = land.clone();
+  cv::Mat1b patch = covered(roi);
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u)
+      if (mask(v, u)) patch(v, u) = cv::saturate_cast<uchar>(0.5 * patch(v, u) + 0.5 * 200);
+  // The box's 4 x 3 blocks all touch the patch; the 2 x 1 in its middle lie a pixel inside its
+  // outline, so that no difference the Haar step takes there spans it.
+  CHECK(wavelet_blocks(roi, mask) == 12);
+  CHECK(wavelet_blocks(roi, mask, WaveletBlocks::interior) == 2);
+  // A band two pixels high and aligned with the blocks lies wholly in two of them, but has no
+  // interior: a thin far patch (seed 92's clear19, 9 x 2 px) is read over its outline only.
+  cv::Mat1b band(roi.size(), std::uint8_t(0));
+  band(cv::Rect(2, 2, 4, 2)).setTo(255);
+  CHECK(wavelet_blocks(roi, band) == 2);
+  CHECK(wavelet_blocks(roi, band, WaveletBlocks::interior) == 0);
+  CHECK(wavelet_energy(covered, roi, band, WaveletBlocks::interior) == 0.0);
+  const double touching = wavelet_energy(covered, roi, mask) / wavelet_energy(land, roi, mask);
+  const double interior = wavelet_energy(covered, roi, mask, WaveletBlocks::interior) /
+                          wavelet_energy(land, roi, mask, WaveletBlocks::interior);
+  CHECK(touching > 1.8);                         // the outline's step: the texture "rises"
+  CHECK(interior == Approx(0.25).margin(0.05));  // amplitude halved inside: energy quartered
+}
+
 TEST_CASE("chroma saturation falls under grey smoke, convexity tells a disc from a ring",
           "[detect]") {
   const cv::Mat bg = vigil::test::textured_background({64, 64});

@@ -1929,3 +1929,41 @@ TEST_CASE("Method 2: a raised alarm whose bins shrink is kept", "[detect][m2]") 
     CHECK(m2_alarm_frames_while_thinning(variant, 0.0) <= 10);
   }
 }
+
+namespace {
+
+// Frames 10-59 of a small plume held in place: a disc of radius 3 px and 30 % opacity, lighter
+// than the land, its edge feathered over 0.7 px (a far plume's few pixels). The frames whose
+// region on it passes Method 3's texture clue, read inside it at energy_interior_blocks_min.
+int small_plume_texture_frames(double interior_blocks_min) {
+  const int radius_px = 3;
+  const float opacity = 0.3f;
+  const cv::Mat bg = vigil::test::textured_background(kSize);
+  const cv::Point centre(kSource.x, kBaseRow - radius_px);
+  cv::Mat1f alpha(kSize, 0.0f);
+  cv::circle(alpha, centre, radius_px, opacity, cv::FILLED);
+  cv::GaussianBlur(alpha, alpha, cv::Size(0, 0), 0.7);
+  cv::Mat plume = bg.clone();
+  for (int v = 0; v < kSize.height; ++v)
+    for (int u = 0; u < kSize.width; ++u) {
+      auto& p = plume.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c)
+        p[c] = cv::saturate_cast<uchar>((1 - alpha(v, u)) * p[c] + alpha(v, u) * 200);
+    }
+  auto d = standard_with(Method::m3, {{"energy_interior_blocks_min", interior_blocks_min}});
+  int texture_frames = 0;
+  for (int k = 0; k < 60; ++k)
+    for (const auto& r : d->process(vigil::test::with_noise(k >= 10 ? plume : bg, k), k).regions)
+      texture_frames += r.bbox.contains(centre) && (r.stages_passed & stage::energy) != 0;
+  return texture_frames;
+}
+
+}  // namespace
+
+TEST_CASE("Method 3: a small plume's texture is read inside its outline", "[detect][m3]") {
+  // Over the blocks its outline crosses, the step from the land to the lighter plume raises the
+  // region's wavelet energy above 1.8 times the background's in most frames; inside it, the land
+  // seen through the veil has less texture than before.
+  CHECK(small_plume_texture_frames(1.0) >= 30);
+  CHECK(small_plume_texture_frames(0.0) <= 10);
+}

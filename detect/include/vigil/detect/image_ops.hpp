@@ -45,12 +45,19 @@ inline constexpr float kGreyFixedOne = float(1 << kGreyFixedShift);
 // set to I_n on the first frame (empty or of another size), or when weight_new is 1.
 void running_mean_q8(const cv::Mat1b& frame, double weight_new, cv::Mat1w& mean);
 
+// Which 2x2 blocks of a region the wavelet energy sums over: those that hold a pixel of its mask,
+// or only those inside it a pixel away from its outline (the mask eroded by a pixel, 4-connected),
+// which leave out the step at the region's outline.
+enum class WaveletBlocks { touching, interior };
+
 // High-frequency energy of one level of the Haar transform (A.1 step 2): the sum of
 // LH^2 + HL^2 + HH^2 over the 2x2 blocks of roi that hold a pixel of mask (roi-sized, may be
-// empty = all). Works on 8-bit or float images.
-double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask);
+// empty = all), or that lie in its interior. Works on 8-bit or float images.
+double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask,
+                      WaveletBlocks blocks = WaveletBlocks::touching);
 // The number of 2x2 blocks wavelet_energy() sums over, for a per-block noise floor.
-int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask);
+int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask,
+                   WaveletBlocks blocks = WaveletBlocks::touching);
 
 // The mean of frame - background over the pixels of mask (roi-sized) in roi, grey levels: how
 // much a region lightens (> 0) or darkens (< 0) what lies behind it.
