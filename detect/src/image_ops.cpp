@@ -179,6 +179,18 @@ int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
   return n;
 }
 
+bool reads_interior(cv::Rect roi, const cv::Mat1b& mask, double min_blocks) {
+  return min_blocks > 0 && wavelet_blocks(roi, mask, WaveletBlocks::interior) >= min_blocks;
+}
+
+std::optional<double> wavelet_energy_ratio(const cv::Mat& now, const cv::Mat& background,
+                                           cv::Rect roi, const cv::Mat1b& mask,
+                                           WaveletBlocks blocks, double floor_per_block) {
+  const double e_b = wavelet_energy(background, roi, mask, blocks);
+  if (e_b < floor_per_block * wavelet_blocks(roi, mask, blocks)) return std::nullopt;
+  return wavelet_energy(now, roi, mask, blocks) / e_b;
+}
+
 namespace {
 
 // Whether the set pixels on a line form one run, ignoring gaps of up to max_gap pixels.

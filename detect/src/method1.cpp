@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <optional>
 
 #include "method_base.hpp"
 #include "methods_internal.hpp"
@@ -31,6 +32,14 @@ struct Method1Params {
   // the clue is undecided and counts half. Our choice: on the suite's hazy far terrain (~10 per
   // block) a plume's own structure raises the energy, which says nothing about translucency.
   double energy_floor_per_block = 16.0;
+  // Where a region has at least this many 2x2 blocks in its interior (a pixel inside its
+  // outline, WaveletBlocks::interior), the clue passes too when it passes over those alone (our
+  // choice, forty-ninth pass, both variants; Method 3's texture clue reads it the same way): the
+  // blocks the outline crosses hold the step from the land to a plume lighter than it, most of
+  // the energy of a plume a few pixels wide. Over twelve rendered sets +176 smoke frames in the
+  // standard variant (MCC 0.398 -> 0.400) and +195 in the adaptive one, 1 false-alarm frame more
+  // (docs/EVALUATION.md).
+  double energy_interior_blocks_min = 1;
   // Step 3: mean chroma saturation must fall by at least this (grey levels, |Cb|+|Cr|).
   double chroma_drop = 2.0;
   // Step 4: mean |second temporal difference| / 4 on the boundary, grey levels, at >= 8 fps.
@@ -80,6 +89,7 @@ struct Method1Params {
     t.add("energy_ratio_low", &energy_ratio_low);
     t.add("energy_ratio_high", &energy_ratio_high);
     t.add("energy_floor", &energy_floor_per_block);
+    t.add("energy_interior_blocks_min", &energy_interior_blocks_min);
     t.add("chroma_drop", &chroma_drop);
     t.add("flicker_min", &flicker_min);
     t.add("convex_lines_min", &convex_lines_min);
@@ -127,21 +137,30 @@ class Method1 final : public MethodBase {
     return cv::mean(plane(half), mask)[0];
   }
 
+  // A.1 step 2 over a region's blocks (WaveletBlocks): e_n / e_b, nothing on a flat background.
+  std::optional<double> energy_ratio(const Candidate& c, const cv::Mat1b& luma,
+                                     WaveletBlocks blocks) const {
+    return wavelet_energy_ratio(luma, background_.background(), c.bbox, c.mask, blocks,
+                                p_.energy_floor_per_block);
+  }
+  bool energy_decreases(const std::optional<double>& ratio) const {
+    return ratio && *ratio > p_.energy_ratio_low && *ratio < p_.energy_ratio_high;
+  }
+
   Verdict judge(const Candidate& c, const Track&, const FrameInput& in) override {
     Verdict v;
     v.stages = stage::motion;
     double vote = 1;  // motion
-    const double e_n = wavelet_energy(in.luma, c.bbox, c.mask);
-    const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask);
-    const int blocks = wavelet_blocks(c.bbox, c.mask);
-    if (e_b < p_.energy_floor_per_block * blocks) {
+    // Either reading of the texture (over the region's blocks, or inside its outline) passes.
+    const std::optional<double> ratio = energy_ratio(c, in.luma, WaveletBlocks::touching);
+    const bool decreases = energy_decreases(ratio) ||
+                           (reads_interior(c.bbox, c.mask, p_.energy_interior_blocks_min) &&
+                            energy_decreases(energy_ratio(c, in.luma, WaveletBlocks::interior)));
+    if (decreases) {
+      vote += 2;
+      v.stages |= stage::energy;
+    } else if (!ratio) {
       vote += 1;  // flat background: undecided, half the weight
-    } else {
-      const double ratio = e_n / e_b;
-      if (ratio > p_.energy_ratio_low && ratio < p_.energy_ratio_high) {
-        vote += 2;
-        v.stages |= stage::energy;
-      }
     }
     const double chroma_now = half_mean(in.chroma_saturation, c);
     const double chroma_bg = half_mean(chroma_background_, c);

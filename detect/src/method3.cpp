@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -581,9 +582,9 @@ class Method3 final : public MethodBase {
   // The texture clue over a region's blocks (WaveletBlocks): undecided, and passed, on a flat
   // background; else the frame's energy below energy_ratio_max times the background's.
   bool texture_decreases(const Candidate& c, WaveletBlocks blocks) const {
-    const double e_b = wavelet_energy(background_.background(), c.bbox, c.mask, blocks);
-    if (e_b < p_.energy_floor_per_block * wavelet_blocks(c.bbox, c.mask, blocks)) return true;
-    return wavelet_energy(slow_luma_, c.bbox, c.mask, blocks) / e_b < p_.energy_ratio_max;
+    const std::optional<double> ratio = wavelet_energy_ratio(
+        slow_luma_, background_.background(), c.bbox, c.mask, blocks, p_.energy_floor_per_block);
+    return !ratio || *ratio < p_.energy_ratio_max;
   }
 
   Verdict judge(const Candidate& c, const Track& track, const FrameInput& in) override {
@@ -592,11 +593,9 @@ class Method3 final : public MethodBase {
     const ContextCounts counts = context_of(c);
     const Context where = counts.majority();
     const bool colour = colour_fraction(c, in.bgr) >= p_.colour_fraction_min;
-    const bool reads_inside =
-        p_.energy_interior_blocks_min > 0 &&
-        wavelet_blocks(c.bbox, c.mask, WaveletBlocks::interior) >= p_.energy_interior_blocks_min;
     const bool texture = texture_decreases(c, WaveletBlocks::touching) ||
-                         (reads_inside && texture_decreases(c, WaveletBlocks::interior));
+                         (reads_interior(c.bbox, c.mask, p_.energy_interior_blocks_min) &&
+                          texture_decreases(c, WaveletBlocks::interior));
     const bool dynamic = dynamics(track, where == kWater);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water;

@@ -1824,9 +1824,12 @@ int m1_alarm_frames_after_texture(Variant variant, double keep_vote_min) {
 // Method 1 on that plume, which in every other frame lightens the land by adding to its three
 // channels alike, where in the frames between it blends the land toward its grey: the chroma
 // clue fails in those frames (the land's Cb and Cr stay as they were) and the vote flickers
-// between 4 and 3, before the alarm as after. The frames with an alarm on the plume.
+// between 4 and 3, before the alarm as after. Its texture is read over the blocks its outline
+// crosses alone (energy_interior_blocks_min 0), which its step fails: inside it the clue passes
+// and the vote would not fall to 3. The frames with an alarm on the plume.
 int m1_alarm_frames_flickering(Variant variant, double hold_vote_min) {
-  return late_alarm_frames(Method::m1, variant, {{"hold_vote_min", hold_vote_min}}, 0,
+  return late_alarm_frames(Method::m1, variant,
+                           {{"hold_vote_min", hold_vote_min}, {"energy_interior_blocks_min", 0}}, 0,
                            [](const cv::Mat& bg, int k, int radius) {
                              const cv::Point centre(kSource.x, kBaseRow - radius);
                              if (k < 10) return bg;
@@ -1934,8 +1937,8 @@ namespace {
 
 // Frames 10-59 of a small plume held in place: a disc of radius 3 px and 30 % opacity, lighter
 // than the land, its edge feathered over 0.7 px (a far plume's few pixels). The frames whose
-// region on it passes Method 3's texture clue, read inside it at energy_interior_blocks_min.
-int small_plume_texture_frames(double interior_blocks_min) {
+// region on it passes the method's texture clue, read inside it at energy_interior_blocks_min.
+int small_plume_texture_frames(Method method, double interior_blocks_min) {
   const int radius_px = 3;
   const float opacity = 0.3f;
   const cv::Mat bg = vigil::test::textured_background(kSize);
@@ -1950,7 +1953,7 @@ int small_plume_texture_frames(double interior_blocks_min) {
       for (int c = 0; c < 3; ++c)
         p[c] = cv::saturate_cast<uchar>((1 - alpha(v, u)) * p[c] + alpha(v, u) * 200);
     }
-  auto d = standard_with(Method::m3, {{"energy_interior_blocks_min", interior_blocks_min}});
+  auto d = standard_with(method, {{"energy_interior_blocks_min", interior_blocks_min}});
   int texture_frames = 0;
   for (int k = 0; k < 60; ++k)
     for (const auto& r : d->process(vigil::test::with_noise(k >= 10 ? plume : bg, k), k).regions)
@@ -1960,10 +1963,14 @@ int small_plume_texture_frames(double interior_blocks_min) {
 
 }  // namespace
 
-TEST_CASE("Method 3: a small plume's texture is read inside its outline", "[detect][m3]") {
+TEST_CASE("Methods 1 and 3: a small plume's texture is read inside its outline",
+          "[detect][m1][m3]") {
   // Over the blocks its outline crosses, the step from the land to the lighter plume raises the
   // region's wavelet energy above 1.8 times the background's in most frames; inside it, the land
   // seen through the veil has less texture than before.
-  CHECK(small_plume_texture_frames(1.0) >= 30);
-  CHECK(small_plume_texture_frames(0.0) <= 10);
+  for (const Method method : {Method::m1, Method::m3}) {
+    CAPTURE(int(method));
+    CHECK(small_plume_texture_frames(method, 1.0) >= 30);
+    CHECK(small_plume_texture_frames(method, 0.0) <= 10);
+  }
 }
