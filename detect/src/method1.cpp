@@ -37,8 +37,8 @@ struct Method1Params {
   // choice, forty-ninth pass, both variants; Method 3's texture clue reads it the same way): the
   // blocks the outline crosses hold the step from the land to a plume lighter than it, most of
   // the energy of a plume a few pixels wide. Over twelve rendered sets +176 smoke frames in the
-  // standard variant (MCC 0.398 -> 0.400) and +195 in the adaptive one, 1 false-alarm frame more
-  // (docs/EVALUATION.md).
+  // standard variant (pooled MCC 0.394 -> 0.396) and +195 in the adaptive one, 1 false-alarm
+  // frame more (docs/EVALUATION.md).
   double energy_interior_blocks_min = 1;
   // Step 3: mean chroma saturation must fall by at least this (grey levels, |Cb|+|Cr|).
   double chroma_drop = 2.0;
