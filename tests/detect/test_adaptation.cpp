@@ -593,7 +593,7 @@ TEST_CASE("wavelet energy over a mask's interior blocks leaves out the step at i
           "[detect]") {
   // A small translucent patch, 6 x 4 px inside an 8 x 6 box at an odd offset, lighter than the
   // fine-textured land it covers: the blocks its outline crosses hold the step from land to
-  // patch, the blocks wholly inside it only the land's texture seen through it.
+  // patch, the blocks of its interior (a pixel inside it) only the land's texture seen through it.
   cv::Mat1b land(32, 32);
   for (int v = 0; v < 32; ++v)
     for (int u = 0; u < 32; ++u)
