@@ -86,20 +86,53 @@ bool block_counts(const cv::Mat1b& mask, int x, int y, WaveletBlocks blocks) {
   return mask(y, x) | mask(y, x + 1) | mask(y + 1, x) | mask(y + 1, x + 1);
 }
 
+// LH^2 + HL^2 + HH^2 of the 2x2 block whose top row starts at r0, its bottom row at r1.
+template <typename T>
+double block_energy(const T* r0, const T* r1) {
+  const double a = r0[0], b = r0[1], c = r1[0], d = r1[1];
+  const double lh = (a + b - c - d) / 4, hl = (a - b + c - d) / 4, hh = (a - b - c + d) / 4;
+  return lh * lh + hl * hl + hh * hh;
+}
+
 template <typename T>
 double energy_of(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
   double sum = 0;
   for (int y = 0; y + 1 < roi.height; y += 2) {
     const T* r0 = image.ptr<T>(roi.y + y) + roi.x;
     const T* r1 = image.ptr<T>(roi.y + y + 1) + roi.x;
-    for (int x = 0; x + 1 < roi.width; x += 2) {
-      if (!block_counts(mask, x, y, blocks)) continue;
-      const double a = r0[x], b = r0[x + 1], c = r1[x], d = r1[x + 1];
-      const double lh = (a + b - c - d) / 4, hl = (a - b + c - d) / 4, hh = (a - b - c + d) / 4;
-      sum += lh * lh + hl * hl + hh * hh;
-    }
+    for (int x = 0; x + 1 < roi.width; x += 2)
+      if (block_counts(mask, x, y, blocks)) sum += block_energy(r0 + x, r1 + x);
   }
   return sum;
+}
+
+template <typename N, typename B>
+WaveletComparison compare_of(const cv::Mat& now, const cv::Mat& background, cv::Rect roi,
+                             const cv::Mat1b& mask, WaveletBlocks blocks) {
+  WaveletComparison e;
+  for (int y = 0; y + 1 < roi.height; y += 2) {
+    const N* n0 = now.ptr<N>(roi.y + y) + roi.x;
+    const N* n1 = now.ptr<N>(roi.y + y + 1) + roi.x;
+    const B* b0 = background.ptr<B>(roi.y + y) + roi.x;
+    const B* b1 = background.ptr<B>(roi.y + y + 1) + roi.x;
+    for (int x = 0; x + 1 < roi.width; x += 2) {
+      if (!block_counts(mask, x, y, blocks)) continue;
+      e.energy_now += block_energy(n0 + x, n1 + x);
+      e.energy_background += block_energy(b0 + x, b1 + x);
+      ++e.blocks;
+    }
+  }
+  return e;
+}
+
+template <typename N>
+WaveletComparison compare_with_background(const cv::Mat& now, const cv::Mat& background,
+                                          cv::Rect roi, const cv::Mat1b& mask,
+                                          WaveletBlocks blocks) {
+  if (background.type() == CV_8UC1)
+    return compare_of<N, std::uint8_t>(now, background, roi, mask, blocks);
+  CV_Assert(background.type() == CV_32FC1);
+  return compare_of<N, float>(now, background, roi, mask, blocks);
 }
 
 }  // namespace
@@ -179,16 +212,16 @@ int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks) {
   return n;
 }
 
-bool reads_interior(cv::Rect roi, const cv::Mat1b& mask, double min_blocks) {
-  return min_blocks > 0 && wavelet_blocks(roi, mask, WaveletBlocks::interior) >= min_blocks;
-}
-
-std::optional<double> wavelet_energy_ratio(const cv::Mat& now, const cv::Mat& background,
-                                           cv::Rect roi, const cv::Mat1b& mask,
-                                           WaveletBlocks blocks, double floor_per_block) {
-  const double e_b = wavelet_energy(background, roi, mask, blocks);
-  if (e_b < floor_per_block * wavelet_blocks(roi, mask, blocks)) return std::nullopt;
-  return wavelet_energy(now, roi, mask, blocks) / e_b;
+WaveletComparison compare_wavelet_energy(const cv::Mat& now, const cv::Mat& background,
+                                         cv::Rect roi, const cv::Mat1b& mask,
+                                         WaveletBlocks blocks) {
+  roi &= cv::Rect(0, 0, now.cols, now.rows);
+  CV_Assert(now.size() == background.size());
+  CV_Assert(mask.empty() || mask.size() == roi.size());
+  if (now.type() == CV_8UC1)
+    return compare_with_background<std::uint8_t>(now, background, roi, mask, blocks);
+  CV_Assert(now.type() == CV_32FC1);
+  return compare_with_background<float>(now, background, roi, mask, blocks);
 }
 
 namespace {

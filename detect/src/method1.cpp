@@ -137,14 +137,19 @@ class Method1 final : public MethodBase {
     return cv::mean(plane(half), mask)[0];
   }
 
-  // A.1 step 2 over a region's blocks (WaveletBlocks): e_n / e_b, nothing on a flat background.
-  std::optional<double> energy_ratio(const Candidate& c, const cv::Mat1b& luma,
-                                     WaveletBlocks blocks) const {
-    return wavelet_energy_ratio(luma, background_.background(), c.bbox, c.mask, blocks,
-                                p_.energy_floor_per_block);
+  // A.1 step 2 over a region's blocks (WaveletBlocks).
+  WaveletComparison energies(const Candidate& c, const cv::Mat1b& luma,
+                             WaveletBlocks blocks) const {
+    return compare_wavelet_energy(luma, background_.background(), c.bbox, c.mask, blocks);
   }
   bool energy_decreases(const std::optional<double>& ratio) const {
     return ratio && *ratio > p_.energy_ratio_low && *ratio < p_.energy_ratio_high;
+  }
+  // The clue over the region's interior blocks, where it has energy_interior_blocks_min.
+  bool interior_energy_decreases(const Candidate& c, const cv::Mat1b& luma) const {
+    const WaveletComparison e = energies(c, luma, WaveletBlocks::interior);
+    return e.blocks >= p_.energy_interior_blocks_min &&
+           energy_decreases(e.ratio(p_.energy_floor_per_block));
   }
 
   Verdict judge(const Candidate& c, const Track&, const FrameInput& in) override {
@@ -152,10 +157,10 @@ class Method1 final : public MethodBase {
     v.stages = stage::motion;
     double vote = 1;  // motion
     // Either reading of the texture (over the region's blocks, or inside its outline) passes.
-    const std::optional<double> ratio = energy_ratio(c, in.luma, WaveletBlocks::touching);
-    const bool decreases = energy_decreases(ratio) ||
-                           (reads_interior(c.bbox, c.mask, p_.energy_interior_blocks_min) &&
-                            energy_decreases(energy_ratio(c, in.luma, WaveletBlocks::interior)));
+    const std::optional<double> ratio =
+        energies(c, in.luma, WaveletBlocks::touching).ratio(p_.energy_floor_per_block);
+    const bool decreases = energy_decreases(ratio) || (p_.energy_interior_blocks_min > 0 &&
+                                                       interior_energy_decreases(c, in.luma));
     if (decreases) {
       vote += 2;
       v.stages |= stage::energy;

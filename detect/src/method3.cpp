@@ -579,11 +579,14 @@ class Method3 final : public MethodBase {
     });
   }
 
-  // The texture clue over a region's blocks (WaveletBlocks): undecided, and passed, on a flat
-  // background; else the frame's energy below energy_ratio_max times the background's.
-  bool texture_decreases(const Candidate& c, WaveletBlocks blocks) const {
-    const std::optional<double> ratio = wavelet_energy_ratio(
-        slow_luma_, background_.background(), c.bbox, c.mask, blocks, p_.energy_floor_per_block);
+  // The texture clue over a region's blocks (WaveletBlocks), read where it has at least
+  // min_blocks of them: undecided, and passed, on a flat background; else the frame's energy
+  // below energy_ratio_max times the background's.
+  bool texture_decreases(const Candidate& c, WaveletBlocks blocks, double min_blocks) const {
+    const WaveletComparison e =
+        compare_wavelet_energy(slow_luma_, background_.background(), c.bbox, c.mask, blocks);
+    if (e.blocks < min_blocks) return false;
+    const std::optional<double> ratio = e.ratio(p_.energy_floor_per_block);
     return !ratio || *ratio < p_.energy_ratio_max;
   }
 
@@ -593,9 +596,10 @@ class Method3 final : public MethodBase {
     const ContextCounts counts = context_of(c);
     const Context where = counts.majority();
     const bool colour = colour_fraction(c, in.bgr) >= p_.colour_fraction_min;
-    const bool texture = texture_decreases(c, WaveletBlocks::touching) ||
-                         (reads_interior(c.bbox, c.mask, p_.energy_interior_blocks_min) &&
-                          texture_decreases(c, WaveletBlocks::interior));
+    const bool texture =
+        texture_decreases(c, WaveletBlocks::touching, 0) ||
+        (p_.energy_interior_blocks_min > 0 &&
+         texture_decreases(c, WaveletBlocks::interior, p_.energy_interior_blocks_min));
     const bool dynamic = dynamics(track, where == kWater);
     // A.3 rejects water regions (glitter). Our choice: they pass when they stand on land, since
     // a shore fire's plume is seen against the lake behind it, while glitter lies on the water;

@@ -622,13 +622,16 @@ TEST_CASE("wavelet energy over a mask's interior blocks leaves out the step at i
                           wavelet_energy(land, roi, mask, WaveletBlocks::interior);
   CHECK(touching > 1.8);                         // the outline's step: the texture "rises"
   CHECK(interior == Approx(0.25).margin(0.05));  // amplitude halved inside: energy quartered
-  // The same ratio as wavelet_energy_ratio() gives; on a flat background, none.
-  const std::optional<double> ratio =
-      wavelet_energy_ratio(covered, land, roi, mask, WaveletBlocks::interior, 16.0);
+  // The same ratio as compare_wavelet_energy() gives in one pass; on a flat background, none.
+  const WaveletComparison inside =
+      compare_wavelet_energy(covered, land, roi, mask, WaveletBlocks::interior);
+  CHECK(inside.blocks == 2);
+  const std::optional<double> ratio = inside.ratio(16.0);
   REQUIRE(ratio.has_value());
   CHECK(*ratio == Approx(interior));
   const cv::Mat1b flat(land.size(), std::uint8_t(90));
-  CHECK_FALSE(wavelet_energy_ratio(covered, flat, roi, mask, WaveletBlocks::touching, 16.0));
+  CHECK_FALSE(
+      compare_wavelet_energy(covered, flat, roi, mask, WaveletBlocks::touching).ratio(16.0));
 }
 
 TEST_CASE("chroma saturation falls under grey smoke, convexity tells a disc from a ring",

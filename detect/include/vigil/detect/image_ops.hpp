@@ -59,15 +59,20 @@ double wavelet_energy(const cv::Mat& image, cv::Rect roi, const cv::Mat1b& mask,
 // The number of 2x2 blocks wavelet_energy() sums over, for a per-block noise floor.
 int wavelet_blocks(cv::Rect roi, const cv::Mat1b& mask,
                    WaveletBlocks blocks = WaveletBlocks::touching);
-// Whether a region has at least min_blocks interior blocks (WaveletBlocks::interior; 0 = off),
-// for the texture read inside its outline as well as over it (Methods 1 and 3).
-bool reads_interior(cv::Rect roi, const cv::Mat1b& mask, double min_blocks);
-// A region's wavelet energy in `now` against `background` (A.1 step 2, A.3's texture clue):
-// e_n / e_b over the blocks given, or nothing where the background is flat there (below
-// floor_per_block grey^2 per block), where the ratio tells nothing of translucency.
-std::optional<double> wavelet_energy_ratio(const cv::Mat& now, const cv::Mat& background,
-                                           cv::Rect roi, const cv::Mat1b& mask,
-                                           WaveletBlocks blocks, double floor_per_block);
+// A region's wavelet energy in `now` against `background` (A.1 step 2, A.3's texture clue) over
+// the blocks given, summed in one pass over them, with the number of those blocks.
+struct WaveletComparison {
+  double energy_now = 0, energy_background = 0;
+  int blocks = 0;
+  // e_n / e_b, or nothing where the background is flat (below floor_per_block grey^2 per
+  // block), where the ratio tells nothing of translucency.
+  std::optional<double> ratio(double floor_per_block) const {
+    if (energy_background < floor_per_block * blocks) return std::nullopt;
+    return energy_now / energy_background;
+  }
+};
+WaveletComparison compare_wavelet_energy(const cv::Mat& now, const cv::Mat& background,
+                                         cv::Rect roi, const cv::Mat1b& mask, WaveletBlocks blocks);
 
 // The mean of frame - background over the pixels of mask (roi-sized) in roi, grey levels: how
 // much a region lightens (> 0) or darkens (< 0) what lies behind it.
